@@ -1,0 +1,131 @@
+// rrbench: the command line of the suite. Exit status 0 on success, 2 on bad input (one message
+// naming the file and field), 1 on any other failure.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+
+#include "bench/results.hpp"
+#include "bench/runner.hpp"
+#include "problems/json_input.hpp"
+#include "solvers/method.hpp"
+
+namespace {
+
+using namespace rrb;
+
+int cmd_list() {
+  std::cout << "Problems (" << catalogue_dir() << "):\n";
+  for (const auto& name : catalogue_names()) {
+    std::string line = "  " + name;
+    try {
+      const Problem p = load_catalogue_problem(name);
+      line += "  (" + std::to_string(p.robot.dof()) + " joints, " + format_number(p.duration) +
+              " s, dt " + format_number(p.dt) + " s)";
+    } catch (const InputError& e) {
+      line += "  [invalid: " + std::string(e.what()) + "]";
+    }
+    std::cout << line << "\n";
+  }
+  std::cout << "\nMethods:\n";
+  for (const auto& m : method_registry().list()) {
+    std::cout << "  " << m.name << (m.kind == MethodKind::whole_path ? "  [whole path]" : "") << "\n    "
+              << m.summary << "\n";
+    for (const auto& o : m.options)
+      std::cout << "    " << o.name << " = " << o.default_value << "  (" << o.type << ", " << o.accepted
+                << ")  " << o.doc << "\n";
+  }
+  return 0;
+}
+
+struct RunArgs {
+  std::vector<std::string> problems, problem_files, solvers;
+  std::string out;
+  bool series = false;
+  int repeat = 1;
+  double time_limit = 0.0;
+};
+
+int cmd_run(const RunArgs& a) {
+  // Everything is read and validated before the first run, so bad input never half-writes.
+  std::vector<Problem> problems;
+  for (const auto& n : a.problems) problems.push_back(load_catalogue_problem(n));
+  for (const auto& f : a.problem_files) problems.push_back(load_problem_file(f));
+  if (problems.empty()) problems.push_back(load_catalogue_problem("paper-3r"));
+  std::vector<MethodSpec> specs;
+  for (const auto& s : a.solvers) {
+    try {
+      specs.push_back(parse_method_spec(s));
+    } catch (const OptionError& e) {
+      throw InputError("command line", "-s " + s, e.expected() + " for option " + e.option(), e.found());
+    } catch (const std::out_of_range& e) {
+      throw InputError("command line", "-s " + s, "a registered method (rrbench list)", e.what());
+    }
+  }
+  if (specs.empty())
+    for (const auto& m : method_registry().list())
+      if (m.kind == MethodKind::local) specs.push_back(parse_method_spec(m.name));
+  if (!a.out.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(a.out).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir))
+      throw InputError("command line", "--out " + a.out, "a file in an existing folder", "no folder " + dir.string());
+  }
+
+  RolloutOptions ro;
+  ro.record_series = a.series;
+  ro.time_limit_s = a.time_limit;
+  nlohmann::json runs = nlohmann::json::array();
+  const std::size_t total = problems.size() * specs.size();
+  for (const auto& p : problems)
+    for (const auto& spec : specs) {
+      std::cerr << "[" << runs.size() + 1 << "/" << total << "] " << p.name << " / " << spec.label << " ..."
+                << std::flush;
+      runs.push_back(execute_run(p, spec, ro, a.repeat));
+      std::cerr << " " << runs.back()["status"].get<std::string>() << "\n";
+    }
+  std::cout << markdown_table(runs);
+  if (!a.out.empty()) {
+    write_file_atomically(a.out, results_document(std::move(runs)).dump(1) + "\n");
+    std::cerr << "wrote " << a.out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rrbench: redundancy resolution of redundant planar arms under load-distribution goals"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", RRB_VERSION);
+
+  auto* list = app.add_subcommand("list", "List catalogue problems and registered methods with their options");
+
+  RunArgs ra;
+  auto* run = app.add_subcommand("run", "Run methods on problems; print the comparison table");
+  run->add_option("-p,--problem", ra.problems, "Catalogue problem name (repeatable; default paper-3r)");
+  run->add_option("--problem-file", ra.problem_files, "Problem JSON file (repeatable)");
+  run->add_option("-s,--solver", ra.solvers,
+                  "Method with options, NAME[:k=v,...] (repeatable; default every local method)");
+  run->add_option("--out", ra.out, "Write the results JSON here (atomically)");
+  run->add_flag("--series", ra.series, "Record per-node series in the JSON");
+  run->add_option("--repeat", ra.repeat, "Run each cell N times and pool the timings")->check(CLI::Range(1, 1000));
+  run->add_option("--time-limit", ra.time_limit, "Wall-clock limit of each run in seconds (0: none)")
+      ->check(CLI::NonNegativeNumber);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    if (list->parsed()) return cmd_list();
+    if (run->parsed()) return cmd_run(ra);
+  } catch (const InputError& e) {
+    std::cerr << "rrbench: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rrbench: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

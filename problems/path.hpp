@@ -1,0 +1,80 @@
+// Desired end-effector paths X_des(t), X_dot_des(t), X_ddot_des(t) in the plane.
+//
+// A path is made of pieces on which it is smooth; between pieces it may jump in acceleration
+// (the paper's path does at t = T). The rollout never integrates across a breakpoint and evaluates
+// each piece with its own one-sided values, which keeps RK4 at its order (methods.md, Integration).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace rrb {
+
+struct PathPoint {
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();    // m
+  Eigen::Vector2d xd = Eigen::Vector2d::Zero();   // m/s
+  Eigen::Vector2d xdd = Eigen::Vector2d::Zero();  // m/s^2
+};
+
+class Path {
+ public:
+  virtual ~Path() = default;
+  // Breakpoints t_0 < t_1 < ... < t_K; piece k spans [t_k, t_{k+1}].
+  const std::vector<double>& breaks() const { return breaks_; }
+  int num_pieces() const { return static_cast<int>(breaks_.size()) - 1; }
+  double start_time() const { return breaks_.front(); }
+  double end_time() const { return breaks_.back(); }
+  // The piece k with t in [t_k, t_{k+1}); the last piece also holds its end time.
+  int piece_at(double t) const;
+  // Values of piece k at t (t within that piece's span; at its ends the one-sided values).
+  virtual PathPoint eval(double t, int piece) const = 0;
+  PathPoint eval(double t) const { return eval(t, piece_at(t)); }
+
+ protected:
+  std::vector<double> breaks_;
+};
+
+// Segments of polynomials in absolute time: x(t) = sum_k x_k t^k, y(t) likewise.
+class PiecewisePolynomialPath final : public Path {
+ public:
+  struct Segment {
+    double t0 = 0.0, t1 = 0.0;
+    std::vector<double> x, y;  // ascending powers of t
+  };
+  explicit PiecewisePolynomialPath(std::vector<Segment> segments);  // contiguous, t0 < t1
+  PathPoint eval(double t, int piece) const override;
+  const std::vector<Segment>& segments() const { return segments_; }
+
+ private:
+  std::vector<Segment> segments_;
+};
+
+// Scalar time law s(t) from 0 to 1 over [t0, t1], at rest at both ends.
+enum class TimeLaw {
+  quintic,   // s = 10 u^3 - 15 u^4 + 6 u^5, u = (t - t0)/(t1 - t0): zero velocity and acceleration at the ends
+  bang_bang  // constant acceleration to the midpoint, constant deceleration after (two pieces)
+};
+
+class StraightLinePath final : public Path {
+ public:
+  StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law, double t0, double t1);
+  PathPoint eval(double t, int piece) const override;
+
+ private:
+  Eigen::Vector2d start_, end_;
+  TimeLaw law_;
+};
+
+// X = centre + radius (cos theta, sin theta), theta = start_angle + 2 pi revolutions s(t), quintic s.
+class CirclePath final : public Path {
+ public:
+  CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions,
+             double t0, double t1);
+  PathPoint eval(double t, int piece) const override;
+
+ private:
+  Eigen::Vector2d centre_;
+  double radius_, start_angle_, revolutions_;
+};
+
+}  // namespace rrb

@@ -1,0 +1,15 @@
+# One test executable per file: rrb_add_test(NAME SOURCE [extra libraries...]).
+include(GoogleTest)
+function(rrb_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE rrb_bench GTest::gtest_main rrb_warnings)
+  target_compile_definitions(${name} PRIVATE RRB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             RRB_RRBENCH="$<TARGET_FILE:rrbench>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+find_package(mujoco REQUIRED)
+
+rrb_add_test(test_model test_model.cpp)
+rrb_add_test(test_mujoco test_mujoco.cpp)
+target_link_libraries(test_mujoco PRIVATE mujoco::mujoco)
