@@ -133,7 +133,8 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     const double t0 = nodes[k], h = nodes[k + 1] - t0;
     const int piece = p.path->piece_at(t0 + 0.5 * h);
     // Classic RK4 on (q, q_dot); q_new = q + h qd + h^2/6 (a1 + a2 + a3).
-    if (!stage(t0, piece, q, qd, a1, tau, true)) break;
+    ok = stage(t0, piece, q, qd, a1, tau, true);
+    if (!ok) break;
     record_node(t0);
     qs = q + 0.5 * h * qd;
     qds = qd + 0.5 * h * a1;
@@ -151,6 +152,12 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     if (!ok) break;
     q += h * qd + (h * h / 6.0) * (a1 + a2 + a3);
     qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    if (!(finite(q) && finite(qd))) {
+      fail(StepResult::failure(Status::solver_error, "the state became non-finite: the integration diverged"),
+           nodes[k + 1]);
+      ok = false;
+      break;
+    }
     ++sum.steps;
     rec.step_time_us.push_back(method_us);
     overhead_us.push_back(micros(Clock::now() - step_start) - method_us);

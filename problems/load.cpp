@@ -9,10 +9,12 @@ double load_mean(const Eigen::Ref<const Eigen::VectorXd>& tau_norm) {
 }
 
 double load_deviation(const Eigen::Ref<const Eigen::VectorXd>& tau_norm) {
-  const double sq = tau_norm.squaredNorm();
-  if (!(sq > 0.0)) return 0.0;
-  const double mu = load_mean(tau_norm);
-  return std::sqrt((tau_norm.cwiseAbs().array() - mu).square().sum() / sq);
+  // beta is scale-invariant: scaling by the largest magnitude first keeps huge torques from
+  // overflowing the squares.
+  const double peak = tau_norm.cwiseAbs().maxCoeff();
+  if (!(peak > 0.0)) return 0.0;
+  const Eigen::ArrayXd a = tau_norm.cwiseAbs().array() / peak;
+  return std::sqrt((a - a.mean()).square().sum() / a.square().sum());
 }
 
 bool in_band(const Eigen::Ref<const Eigen::VectorXd>& tau_norm, double r) {

@@ -42,6 +42,7 @@ class PiecewisePolynomialPath final : public Path {
     std::vector<double> x, y;  // ascending powers of t
   };
   explicit PiecewisePolynomialPath(std::vector<Segment> segments);  // contiguous, t0 < t1
+  using Path::eval;
   PathPoint eval(double t, int piece) const override;
   const std::vector<Segment>& segments() const { return segments_; }
 
@@ -58,6 +59,7 @@ enum class TimeLaw {
 class StraightLinePath final : public Path {
  public:
   StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law, double t0, double t1);
+  using Path::eval;
   PathPoint eval(double t, int piece) const override;
 
  private:
@@ -70,6 +72,7 @@ class CirclePath final : public Path {
  public:
   CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions,
              double t0, double t1);
+  using Path::eval;
   PathPoint eval(double t, int piece) const override;
 
  private:

@@ -14,6 +14,7 @@ packages=(
   libcli11-dev             # command line
   libssl-dev               # SHA-256 of problem content
   libmujoco-dev            # independent dynamics reference for the model tests
+  libqhull-dev             # headers that the mujoco CMake target names
   gnuplot-nox              # plots in reports
 )
 

@@ -6,7 +6,10 @@ namespace rrb {
 namespace {
 
 struct HsPinvOptions {
-  double min_rcond = 1e-6;  // J is singular when sigma_min / sigma_max falls below this
+  // J is singular when sigma_min / sigma_max falls below this. Below 1e-3 the minimum-norm
+  // acceleration grows as 1/rcond and RK4 at a millisecond step diverges within a few steps
+  // (measured on a path that pulls the arm straight: tests/test_rollout.cpp).
+  double min_rcond = 1e-3;
 
   static void declare(OptionBinder<HsPinvOptions>& b) {
     b.real("min_rcond", &HsPinvOptions::min_rcond,
@@ -23,7 +26,7 @@ class HsPinv final : public LocalMethod {
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
     const double rcond = lq_.factorise(s.J);
-    if (rcond < options_.min_rcond)
+    if (!(rcond >= options_.min_rcond))  // NaN counts as singular
       return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " +
                                                        format_number(rcond) + ")");
     lq_.min_norm_solve(s.b, qdd);             // eq. 4 solved in the least-norm sense

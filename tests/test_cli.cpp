@@ -1,0 +1,111 @@
+// The rrbench command line end to end: results JSON, exit status 2 with one clear message on bad
+// input, and no results file created or changed by a failed run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int status = -1;
+  std::string text;
+};
+
+Output rrbench(const std::string& args) {
+  const std::string cmd = std::string(RRB_RRBENCH) + " " + args + " 2>&1";
+  Output o;
+  FILE* f = popen(cmd.c_str(), "r");
+  if (!f) return o;
+  char buf[4096];
+  while (const std::size_t got = fread(buf, 1, sizeof buf, f)) o.text.append(buf, got);
+  const int w = pclose(f);
+  o.status = WIFEXITED(w) ? WEXITSTATUS(w) : -1;
+  return o;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rrb_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, RunWritesTheResultsSchema) {
+  const fs::path out = dir_ / "r.json";
+  const Output o = rrbench("run -p paper-3r -s hs-pinv --series --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_NE(o.text.find("| paper-3r | hs-pinv | ok |"), std::string::npos) << o.text;
+  const auto j = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(j["schema_version"], 1);
+  for (const char* k : {"git_commit", "date", "compiler", "cxx_flags", "build_type", "cpu_model", "libraries"})
+    EXPECT_TRUE(j["provenance"].contains(k)) << k;
+  for (const char* k : {"eigen", "ipopt", "nlopt"}) EXPECT_TRUE(j["provenance"]["libraries"].contains(k)) << k;
+  ASSERT_EQ(j["runs"].size(), 1u);
+  const auto& r = j["runs"][0];
+  for (const char* k : {"problem", "problem_sha256", "solver", "options", "status", "message", "summary", "events",
+                        "series"})
+    EXPECT_TRUE(r.contains(k)) << k;
+  EXPECT_EQ(r["options"]["min_rcond"], 1e-3);  // defaults recorded
+  for (const char* k : {"eps_mean", "eps_max", "beta_mean", "beta_max", "tau_norm_peak", "path_error_max",
+                        "path_error_rms", "steps", "limit_violations", "time_per_step_us", "time_total_s"})
+    EXPECT_TRUE(r["summary"].contains(k)) << k;
+  for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(r["summary"]["time_per_step_us"].contains(k));
+  const auto nodes = r["summary"]["nodes"].get<std::size_t>();
+  for (const char* k : {"t", "q", "qd", "qdd", "tau", "tau_norm", "eps", "beta", "x", "path_error"})
+    EXPECT_EQ(r["series"][k].size(), nodes) << k;
+  EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+}
+
+TEST_F(Cli, BadOptionExitsTwoAndWritesNothing) {
+  const fs::path out = dir_ / "r.json";
+  const Output o = rrbench("run -s hs-pinv:bogus=1 --out " + out.string());
+  EXPECT_EQ(o.status, 2) << o.text;
+  EXPECT_NE(o.text.find("command line: -s hs-pinv:bogus=1: expected"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(out));
+  const Output unknown = rrbench("run -s no-such-method --out " + out.string());
+  EXPECT_EQ(unknown.status, 2) << unknown.text;
+  EXPECT_NE(unknown.text.find("hs-pinv"), std::string::npos) << "the message lists known methods";
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, BadProblemFileLeavesExistingResultsUntouched) {
+  const fs::path out = dir_ / "r.json", bad = dir_ / "bad.json";
+  std::ofstream(out) << "previous results";
+  std::ofstream(bad) << R"({"name": "x", "robot": {"type": "planar-chain", "links": []}})";
+  const Output o = rrbench("run --problem-file " + bad.string() + " --out " + out.string());
+  EXPECT_EQ(o.status, 2) << o.text;
+  EXPECT_NE(o.text.find(bad.string() + ": /robot/links: expected"), std::string::npos) << o.text;
+  EXPECT_EQ(slurp(out), "previous results");
+  const Output missing = rrbench("run -p no-such-problem --out " + out.string());
+  EXPECT_EQ(missing.status, 2) << missing.text;
+  EXPECT_NE(missing.text.find("paper-3r"), std::string::npos) << "the message lists the catalogue";
+}
+
+TEST_F(Cli, ListShowsProblemsMethodsAndDefaults) {
+  const Output o = rrbench("list");
+  ASSERT_EQ(o.status, 0) << o.text;
+  for (const char* s : {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity", "hs-pinv",
+                        "min_rcond = 0.001"})
+    EXPECT_NE(o.text.find(s), std::string::npos) << s;
+}
+
+}  // namespace

@@ -1,0 +1,176 @@
+// Problem files: the documented format loads, the catalogue matches methods.md, and bad input is
+// refused with a message naming the file and the field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "problems/json_input.hpp"
+#include "problems/problem.hpp"
+
+namespace rrb {
+namespace {
+
+using nlohmann::json;
+
+// The format of the foundation issue, one segment of the paper's path, in a vertical plane.
+json issue_example() {
+  return json::parse(R"({ "name": "example",
+    "robot": { "type": "planar-chain", "gravity": [0, -9.81],
+               "links": [ {"mass": 10, "length": 1, "com": 0.5, "inertia": 0.8333},
+                          {"mass": 10, "length": 1, "com": 0.5, "inertia": 0.8333},
+                          {"mass": 10, "length": 1, "com": 0.5, "inertia": 0.8333} ],
+               "tau_max": [54, 24, 6] },
+    "path": { "type": "piecewise-polynomial",
+              "segments": [ {"t0": 0, "t1": 0.4472, "x": [1.41421356, 0, 0.5], "y": [0.41421356, 0, -0.5]} ] },
+    "initial": { "q_deg": [45, -135, 135], "qd": [0, 0, 0] },
+    "duration": 0.4472, "dt": 0.001 })");
+}
+
+// Parses `j` and returns the InputError's message, or "" when it loads.
+std::string error_of(const json& j) {
+  try {
+    parse_problem(j, "bad.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Problem, IssueFormatLoads) {
+  const Problem p = parse_problem(issue_example(), "example.json");
+  EXPECT_EQ(p.name, "example");
+  ASSERT_EQ(p.robot.dof(), 3);
+  EXPECT_DOUBLE_EQ(p.robot.gravity.y(), -9.81);
+  EXPECT_DOUBLE_EQ(p.robot.links[2].inertia, 0.8333);
+  EXPECT_NEAR(p.q0[1], -135.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(p.robot.tau_min, -p.robot.tau_max);  // symmetric when tau_min is absent
+  // "q" in radians gives the same problem.
+  json j = issue_example();
+  j["initial"].erase("q_deg");
+  j["initial"]["q"] = {std::numbers::pi / 4, -3 * std::numbers::pi / 4, 3 * std::numbers::pi / 4};
+  EXPECT_LT((parse_problem(j, "r.json").q0 - p.q0).norm(), 1e-15);
+}
+
+TEST(Problem, PaperProblemMatchesMethodsPage) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  const double T = std::sqrt(0.2), s2 = std::sqrt(2.0);
+  EXPECT_NEAR(p.duration, 2 * T, 1e-12);
+  EXPECT_EQ(p.robot.tau_max, Eigen::Vector3d(54, 24, 6));
+  EXPECT_EQ(p.robot.gravity, Eigen::Vector2d::Zero());
+  for (const Link& l : p.robot.links) {
+    EXPECT_EQ(l.mass, 10.0);
+    EXPECT_EQ(l.length, 1.0);
+    EXPECT_NEAR(l.inertia, 10.0 / 12.0, 1e-15);
+  }
+  const PathPoint a = p.path->eval(0.0), e = p.path->eval(2 * T);
+  EXPECT_LT((a.x - Eigen::Vector2d(s2, s2 - 1)).norm(), 1e-15);
+  EXPECT_LT((e.x - Eigen::Vector2d(s2 + 0.2, s2 - 1.2)).norm(), 1e-14);
+  EXPECT_LT(e.xd.norm(), 1e-14);
+  EXPECT_LT((p.path->eval(0.1).xdd - Eigen::Vector2d(1, -1)).norm(), 1e-14);
+  EXPECT_LT((p.path->eval(0.6).xdd - Eigen::Vector2d(-1, 1)).norm(), 1e-14);
+  // The jump at T is a breakpoint, with continuous position and velocity.
+  ASSERT_EQ(p.path->num_pieces(), 2);
+  EXPECT_NEAR(p.path->breaks()[1], T, 1e-15);
+  EXPECT_LT((p.path->eval(T, 0).x - p.path->eval(T, 1).x).norm(), 1e-15);
+  EXPECT_LT((p.path->eval(T, 0).xd - p.path->eval(T, 1).xd).norm(), 1e-15);
+  // The reading of tau_max is recorded in the file.
+  EXPECT_NE(p.description.find("62454"), std::string::npos);
+}
+
+TEST(Problem, EveryCatalogueProblemLoadsAndStartsOnItsPath) {
+  const auto names = catalogue_names();
+  for (const char* must : {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity"})
+    EXPECT_NE(std::find(names.begin(), names.end(), must), names.end()) << must;
+  for (const auto& name : names) {
+    const Problem p = load_catalogue_problem(name);
+    EXPECT_EQ(p.name, name);
+    ChainWorkspace ws(p.robot);
+    EXPECT_LT((end_effector(p.robot, p.q0, ws) - p.path->eval(0).x).norm(), kStartTolerance);
+  }
+  EXPECT_GE(load_catalogue_problem("long-3r-circles").duration, 5.0);
+  EXPECT_EQ(load_catalogue_problem("chain-8-gravity").robot.dof(), 8);
+  EXPECT_NE(load_catalogue_problem("chain-4-gravity").robot.gravity.norm(), 0.0);
+}
+
+TEST(Problem, Sha256IsOfTheContent) {
+  // FIPS 180-2 test vector.
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  const Problem a = parse_problem(issue_example(), "a.json");
+  const Problem b = parse_problem(issue_example(), "b.json");
+  EXPECT_EQ(a.sha256, b.sha256);  // the file name is not content
+  json j = issue_example();
+  j["dt"] = 0.002;
+  EXPECT_NE(parse_problem(j, "a.json").sha256, a.sha256);
+}
+
+struct BadCase {
+  const char* what;
+  std::function<void(json&)> edit;
+  const char* pointer;  // the field the message must name
+};
+
+TEST(Problem, BadInputNamesFileAndField) {
+  const std::vector<BadCase> cases = {
+      {"start off the path", [](json& j) { j["initial"]["q_deg"][0] = 46; }, "/initial/q_deg"},
+      {"start velocity off the path", [](json& j) { j["initial"]["qd"] = {0.1, 0, 0}; }, "/initial/qd"},
+      {"missing field", [](json& j) { j.erase("dt"); }, "/dt"},
+      {"tau_max length", [](json& j) { j["robot"]["tau_max"] = {54, 24}; }, "/robot/tau_max"},
+      {"q0 length", [](json& j) { j["initial"]["q_deg"] = {45, -135}; }, "/initial/q_deg"},
+      {"negative mass", [](json& j) { j["robot"]["links"][1]["mass"] = -1; }, "/robot/links/1/mass"},
+      {"negative inertia", [](json& j) { j["robot"]["links"][0]["inertia"] = -0.1; }, "/robot/links/0/inertia"},
+      {"zero tau_max", [](json& j) { j["robot"]["tau_max"][2] = 0; }, "/robot/tau_max/2"},
+      {"dt above duration", [](json& j) { j["dt"] = 1.0; }, "/dt"},
+      {"dt zero", [](json& j) { j["dt"] = 0; }, "/dt"},
+      {"wrong type", [](json& j) { j["duration"] = "long"; }, "/duration"},
+      {"unknown field", [](json& j) { j["robot"]["gravty"] = {0, 0}; }, "/robot/gravty"},
+      {"unknown path type", [](json& j) { j["path"]["type"] = "spline"; }, "/path/type"},
+      {"path too short", [](json& j) { j["duration"] = 0.5; }, "/path"},
+      {"out of reach", [](json& j) { j["path"]["segments"][0]["x"][2] = 40.0; }, "/path"},
+      {"segment gap",
+       [](json& j) {
+         j["path"]["segments"].push_back({{"t0", 0.5}, {"t1", 0.9}, {"x", {1.5}}, {"y", {0.3}}});
+         j["duration"] = 0.9;
+       },
+       "/path/segments/1/t0"},
+      {"position jump",
+       [](json& j) {
+         j["path"]["segments"].push_back({{"t0", 0.4472}, {"t1", 0.9}, {"x", {1.0}}, {"y", {0.3}}});
+         j["duration"] = 0.9;
+       },
+       "/path/segments/1"},
+  };
+  for (const auto& c : cases) {
+    json j = issue_example();
+    c.edit(j);
+    const std::string msg = error_of(j);
+    EXPECT_NE(msg, "") << c.what << ": accepted";
+    EXPECT_EQ(msg.rfind("bad.json: " + std::string(c.pointer) + ":", 0), 0u) << c.what << ": " << msg;
+    EXPECT_NE(msg.find("expected"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("found"), std::string::npos) << msg;
+  }
+}
+
+TEST(Problem, UnreadableAndTruncatedFiles) {
+  const auto dir = std::filesystem::temp_directory_path() / "rrb_test_problem";
+  std::filesystem::create_directories(dir);
+  const std::string truncated = (dir / "truncated.json").string();
+  {
+    std::ofstream(truncated) << issue_example().dump().substr(0, 120);
+  }
+  try {
+    load_problem_file(truncated);
+    ADD_FAILURE() << "truncated file accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), truncated);
+    EXPECT_NE(std::string(e.what()).find("valid JSON"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_problem_file((dir / "missing.json").string()), InputError);
+  EXPECT_THROW(load_catalogue_problem("no-such-problem"), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace rrb

@@ -1,0 +1,173 @@
+// The shared rollout: node grid, RK4 order, exact tracking of hs-pinv on the paper's problem,
+// failures as statuses with finite results.
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <cmath>
+#include <random>
+
+#include "bench/results.hpp"
+#include "bench/rollout.hpp"
+#include "solvers/method.hpp"
+
+namespace rrb {
+namespace {
+
+RunRecord run(const Problem& p, const std::string& method, RolloutOptions o = {}, const OptionText& opts = {}) {
+  MadeMethod m = method_registry().make(method, opts);
+  m.method->reset(p);
+  return rollout(p, *m.method, o);
+}
+
+TEST(Rollout, NodesHoldEveryBreakpointAndNoSliver) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  const auto nodes = rollout_nodes(p);
+  EXPECT_EQ(nodes.front(), 0.0);
+  EXPECT_EQ(nodes.back(), p.duration);
+  EXPECT_NE(std::find(nodes.begin(), nodes.end(), p.path->breaks()[1]), nodes.end());
+  for (std::size_t k = 1; k < nodes.size(); ++k) {
+    EXPECT_GT(nodes[k] - nodes[k - 1], 1e-6 * p.dt);
+    EXPECT_LE(nodes[k] - nodes[k - 1], p.dt * (1 + 1e-12));
+  }
+  // 895 grid points below 2T, plus T, plus the end.
+  EXPECT_EQ(nodes.size(), 897u);
+}
+
+TEST(Rollout, HsPinvTracksThePaperPathBelow1e8) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  RolloutOptions o;
+  o.record_series = true;
+  const RunRecord r = run(p, "hs-pinv", o);
+  ASSERT_EQ(r.status, Status::ok) << r.message;
+  EXPECT_LT(r.summary.path_error_max, 1e-8);
+  EXPECT_EQ(r.summary.nodes, r.summary.steps + 1);
+  ASSERT_EQ(r.series.t.size(), static_cast<std::size_t>(r.summary.nodes));
+  // The series and the summary agree: the summary's peak is the series' peak.
+  EXPECT_DOUBLE_EQ(r.series.tau_norm.cwiseAbs().maxCoeff(), r.summary.tau_norm_peak);
+  // Series torque is inverse dynamics of the recorded state (a second computation).
+  ChainWorkspace ws(p.robot);
+  VectorXd tau(3);
+  for (int k : {0, 300, 447, 448, 896}) {
+    inverse_dynamics(p.robot, r.series.q.col(k), r.series.qd.col(k), r.series.qdd.col(k), ws, tau);
+    EXPECT_LT((tau - r.series.tau.col(k)).norm(), 1e-9 * (1 + tau.norm())) << k;
+  }
+}
+
+TEST(Rollout, Rk4ShowsFourthOrderWhenDtHalves) {
+  // Richardson: (q_h - q_h/2) / (q_h/2 - q_h/4) -> 2^4 for a fourth-order method.
+  Problem p = load_catalogue_problem("paper-3r");
+  std::vector<VectorXd> q_end;
+  for (double dt : {0.02, 0.01, 0.005, 0.0025}) {
+    p.dt = dt;
+    RolloutOptions o;
+    o.record_series = true;
+    const RunRecord r = run(p, "hs-pinv", o);
+    ASSERT_EQ(r.status, Status::ok);
+    q_end.push_back(r.series.q.col(r.series.q.cols() - 1));
+  }
+  for (int i = 0; i + 2 < 4; ++i) {
+    const double ratio = (q_end[i] - q_end[i + 1]).norm() / (q_end[i + 1] - q_end[i + 2]).norm();
+    EXPECT_GT(ratio, 12.0) << "dt level " << i;
+    EXPECT_LT(ratio, 20.0) << "dt level " << i;
+  }
+}
+
+TEST(Rollout, StretchedArmIsSingularWithTimeAndFiniteResults) {
+  // A path that pulls a 3R arm straight: J loses rank at the end.
+  nlohmann::json j = load_catalogue_problem("paper-3r").content;
+  const double x0 = 2 * std::cos(10 * M_PI / 180) + 1;
+  j["name"] = "stretch";
+  j["initial"] = {{"q_deg", {-10, 20, -10}}, {"qd", {0, 0, 0}}};
+  j["path"] = {{"type", "line"}, {"start", {x0, 0}}, {"end", {3.0, 0}}, {"law", "quintic"}};
+  j["duration"] = 1.0;
+  const Problem p = parse_problem(j, "stretch.json");
+  const RunRecord r = run(p, "hs-pinv");
+  EXPECT_EQ(r.status, Status::singular) << r.message << " after " << r.summary.steps << " steps";
+  EXPECT_NE(r.message.find("t = "), std::string::npos);
+  const nlohmann::json out = run_to_json(p, "hs-pinv", nlohmann::json::object(), r, 1);
+  EXPECT_EQ(out.dump().find("null"), std::string::npos) << "a NaN reached the results";
+  EXPECT_GT(r.summary.steps, 0);
+  EXPECT_LT(r.summary.steps, 1000);
+  // With the threshold far too low the integration diverges first: still a status, still finite.
+  const RunRecord d = run(p, "hs-pinv", {}, {{"min_rcond", "1e-9"}});
+  EXPECT_NE(d.status, Status::ok);
+  EXPECT_EQ(run_to_json(p, "hs-pinv", nlohmann::json::object(), d, 1).dump().find("null"), std::string::npos)
+      << d.message;
+}
+
+// A method that counts its calls and can be told to return NaN.
+class Probe final : public LocalMethod {
+ public:
+  int begins = 0, evaluations = 0;
+  int nan_at_evaluation = -1;
+  void reset(const Problem&) override {}
+  StepResult begin_step(const StageData&, EventLog&) override {
+    ++begins;
+    return {};
+  }
+  StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
+    const Eigen::Matrix2d A = s.J * s.J.transpose();
+    qdd = s.J.transpose() * (A.inverse() * s.b);
+    tau = s.M * qdd + s.h;
+    if (evaluations++ == nan_at_evaluation) qdd[0] = std::nan("");
+    return {};
+  }
+};
+
+TEST(Rollout, ModeChangesOnlyAtStepBoundaries) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  Probe probe;
+  const RunRecord r = rollout(p, probe, {});
+  ASSERT_EQ(r.status, Status::ok);
+  EXPECT_EQ(probe.begins, r.summary.steps);
+  EXPECT_EQ(probe.evaluations, 4 * r.summary.steps + 1);  // four stages a step, plus the end node
+}
+
+TEST(Rollout, NonFiniteOutputIsASolverError) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  Probe probe;
+  probe.nan_at_evaluation = 41;
+  const RunRecord r = rollout(p, probe, {});
+  EXPECT_EQ(r.status, Status::solver_error);
+  EXPECT_EQ(r.summary.steps, 10);
+  EXPECT_EQ(probe.evaluations, 42);  // nothing runs after the failure, not even the end node
+  EXPECT_TRUE(std::isfinite(r.summary.eps_mean));
+}
+
+TEST(Rollout, TimeLimitStopsTheRun) {
+  const Problem p = load_catalogue_problem("long-3r-circles");
+  RolloutOptions o;
+  o.time_limit_s = 1e-9;
+  const RunRecord r = run(p, "hs-pinv", o);
+  EXPECT_EQ(r.status, Status::time_limit);
+  EXPECT_EQ(r.summary.steps, 1);
+}
+
+TEST(HsPinv, IsTheMinimumNormSolution) {
+  // Against Eigen's complete orthogonal decomposition pseudo-inverse at random states.
+  for (const char* name : {"paper-3r", "chain-4-gravity", "chain-8-gravity"}) {
+    const Problem p = load_catalogue_problem(name);
+    MadeMethod m = method_registry().make("hs-pinv", {});
+    m.method->reset(p);
+    const int n = p.robot.dof();
+    ChainWorkspace ws(p.robot);
+    StageData s(p.robot);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    for (int trial = 0; trial < 20; ++trial) {
+      VectorXd q = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng); });
+      VectorXd qd = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng); });
+      evaluate_stage(p, 0.3, 0, q, qd, ws, s);
+      VectorXd qdd(n), tau(n);
+      ASSERT_TRUE(m.method->evaluate(s, qdd, tau).ok());
+      const MatrixXd Jd = s.J;
+      const VectorXd ref = Jd.completeOrthogonalDecomposition().pseudoInverse() * s.b;
+      EXPECT_LT((qdd - ref).norm(), 1e-10 * (1 + ref.norm())) << name;
+      EXPECT_LT((s.J * qdd - s.b).norm(), 1e-10 * (1 + s.b.norm()));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rrb
