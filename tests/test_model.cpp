@@ -1,0 +1,502 @@
+// Unit tests of the planar-chain model (problems/planar_chain.*) against independent references:
+// finite differences of the kinematics and energies, the Lagrangian (Christoffel) form of the
+// equations of motion, an energy balance along a simulated motion and the textbook two-link arm.
+#include "problems/planar_chain.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using rrb::ChainWorkspace;
+using rrb::Matrix2Xd;
+using rrb::PlanarChain;
+using Eigen::MatrixXd;
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A chain with non-uniform, seeded-random parameters.
+PlanarChain make_chain(int n, const Vector2d& gravity, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> mass(0.4, 3.0), length(0.3, 1.3), frac(0.15, 0.85),
+      inertia(0.005, 0.25);
+  PlanarChain c;
+  for (int i = 0; i < n; ++i) {
+    rrb::Link L;
+    L.mass = mass(rng);
+    L.length = length(rng);
+    L.com = frac(rng) * L.length;
+    L.inertia = inertia(rng);
+    c.links.push_back(L);
+  }
+  c.gravity = gravity;
+  c.tau_max = VectorXd::Constant(n, 50.0);
+  c.tau_min = -c.tau_max;
+  return c;
+}
+
+struct ChainCase {
+  std::string name;
+  PlanarChain chain;
+};
+
+std::vector<ChainCase> test_chains() {
+  const Vector2d g_down(0.0, -9.81), g_tilt(1.3, -9.2), g_zero(0.0, 0.0);
+  std::vector<ChainCase> v;
+  v.push_back({"n2_down", make_chain(2, g_down, 11)});
+  v.push_back({"n2_zero", make_chain(2, g_zero, 12)});
+  v.push_back({"n3_tilt", make_chain(3, g_tilt, 13)});
+  v.push_back({"n3_zero", make_chain(3, g_zero, 14)});
+  v.push_back({"n5_down", make_chain(5, g_down, 15)});
+  v.push_back({"n5_zero", make_chain(5, g_zero, 16)});
+  v.push_back({"n8_tilt", make_chain(8, g_tilt, 17)});
+  v.push_back({"n8_down", make_chain(8, g_down, 18)});
+  // One link without rotational inertia (allowed: inertia >= 0) and a COM at the joint.
+  PlanarChain odd = make_chain(4, g_tilt, 19);
+  odd.links[1].inertia = 0.0;
+  odd.links[2].com = 0.0;
+  v.push_back({"n4_tilt_degenerate_link", odd});
+  return v;
+}
+
+VectorXd random_vector(std::mt19937& rng, int n, double lo, double hi) {
+  std::uniform_real_distribution<double> d(lo, hi);
+  VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = d(rng);
+  return v;
+}
+
+// Largest absolute entry; infinite when any entry is NaN or infinite, so that a comparison
+// against a tolerance fails instead of silently ignoring a NaN.
+double max_abs(const MatrixXd& a) {
+  return a.allFinite() ? a.cwiseAbs().maxCoeff() : std::numeric_limits<double>::infinity();
+}
+
+MatrixXd mass_matrix(const PlanarChain& c, const VectorXd& q, ChainWorkspace& ws) {
+  MatrixXd M(c.dof(), c.dof());
+  rrb::mass_matrix(c, q, ws, M);
+  return M;
+}
+
+VectorXd bias(const PlanarChain& c, const VectorXd& q, const VectorXd& qd, ChainWorkspace& ws) {
+  VectorXd h(c.dof());
+  rrb::bias_forces(c, q, qd, ws, h);
+  return h;
+}
+
+VectorXd rnea(const PlanarChain& c, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd,
+              ChainWorkspace& ws) {
+  VectorXd tau(c.dof());
+  rrb::inverse_dynamics(c, q, qd, qdd, ws, tau);
+  return tau;
+}
+
+Matrix2Xd jac(const PlanarChain& c, const VectorXd& q, ChainWorkspace& ws) {
+  Matrix2Xd J(2, c.dof());
+  rrb::jacobian(c, q, ws, J);
+  return J;
+}
+
+constexpr int kStates = 12;  // random states per chain
+
+// ---------------------------------------------------------------------------------------------
+// 1. Kinematics: J by central differences of end_effector; J_dot q_dot by differences of J q_dot.
+
+TEST(PlanarChainKinematics, JacobianMatchesFiniteDifferencesOfEndEffector) {
+  std::mt19937 rng(1001);
+  const double step = 1e-6, tol = 1e-8;
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, n, -kPi, kPi);
+      Vector2d x;
+      Matrix2Xd J(2, n);
+      rrb::jacobian(c, q, ws, J, &x);
+      EXPECT_LE((x - rrb::end_effector(c, q, ws)).norm(), 1e-14);
+      for (int j = 0; j < n; ++j) {
+        VectorXd qp = q, qm = q;
+        qp[j] += step;
+        qm[j] -= step;
+        const Vector2d fd =
+            (rrb::end_effector(c, qp, ws) - rrb::end_effector(c, qm, ws)) / (2.0 * step);
+        EXPECT_LE((J.col(j) - fd).norm(), tol) << "column " << j;
+      }
+    }
+  }
+}
+
+TEST(PlanarChainKinematics, EndEffectorMatchesDirectSumOfLinks) {
+  // Independent forward kinematics: X = sum_i l_i (cos phi_i, sin phi_i).
+  std::mt19937 rng(1002);
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, c.dof(), -kPi, kPi);
+      Vector2d x = Vector2d::Zero();
+      double phi = 0.0;
+      for (int i = 0; i < c.dof(); ++i) {
+        phi += q[i];
+        x += c.links[i].length * Vector2d(std::cos(phi), std::sin(phi));
+      }
+      EXPECT_LE((rrb::end_effector(c, q, ws) - x).norm(), 1e-12);
+    }
+  }
+}
+
+TEST(PlanarChainKinematics, JacobianDotTimesQdMatchesFiniteDifferences) {
+  std::mt19937 rng(1003);
+  const double step = 1e-6, tol = 1e-7;
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, n, -kPi, kPi);
+      const VectorXd qd = random_vector(rng, n, -2.0, 2.0);
+      // d/ds [J(q + s qd)] qd at s = 0.
+      const VectorXd qp = q + step * qd, qm = q - step * qd;
+      const Vector2d fd = (jac(c, qp, ws) * qd - jac(c, qm, ws) * qd) / (2.0 * step);
+      const Vector2d a = rrb::jacobian_dot_times_qd(c, q, qd, ws);
+      EXPECT_LE((a - fd).norm(), tol * std::max(1.0, fd.norm()))
+          << "analytic " << a.transpose() << " fd " << fd.transpose();
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Mass matrix: symmetric, positive definite, and 0.5 qd^T M qd equals the kinetic energy.
+
+TEST(PlanarChainDynamics, MassMatrixSymmetricPositiveDefinite) {
+  std::mt19937 rng(2001);
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, c.dof(), -kPi, kPi);
+      const MatrixXd M = mass_matrix(c, q, ws);
+      EXPECT_LE(max_abs(M - M.transpose()), 1e-14 * max_abs(M));
+      Eigen::LLT<MatrixXd> llt(M);
+      EXPECT_EQ(llt.info(), Eigen::Success);
+      Eigen::SelfAdjointEigenSolver<MatrixXd> eig(M);
+      ASSERT_EQ(eig.info(), Eigen::Success);
+      EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+    }
+  }
+}
+
+TEST(PlanarChainDynamics, MassMatrixQuadraticFormEqualsKineticEnergy) {
+  std::mt19937 rng(2002);
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, c.dof(), -kPi, kPi);
+      const VectorXd qd = random_vector(rng, c.dof(), -2.0, 2.0);
+      const MatrixXd M = mass_matrix(c, q, ws);
+      const double T = rrb::kinetic_energy(c, q, qd, ws);
+      EXPECT_NEAR(0.5 * qd.dot(M * qd), T, 1e-12 * std::max(1.0, T));
+      EXPECT_GT(T, 0.0);
+    }
+  }
+}
+
+TEST(PlanarChainDynamics, KineticEnergyMatchesIndependentComVelocities) {
+  // T = sum 0.5 m |v_com|^2 + 0.5 I omega^2 with v_com = J_com qd from finite differences of
+  // COM positions computed here from scratch.
+  std::mt19937 rng(2003);
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    auto coms = [&](const VectorXd& q) {
+      Matrix2Xd r(2, n);
+      Vector2d p = Vector2d::Zero();
+      double phi = 0.0;
+      for (int i = 0; i < n; ++i) {
+        phi += q[i];
+        const Vector2d u(std::cos(phi), std::sin(phi));
+        r.col(i) = p + c.links[i].com * u;
+        p += c.links[i].length * u;
+      }
+      return r;
+    };
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, n, -kPi, kPi);
+      const VectorXd qd = random_vector(rng, n, -2.0, 2.0);
+      const double step = 1e-6;
+      const Matrix2Xd v = (coms(q + step * qd) - coms(q - step * qd)) / (2.0 * step);
+      double T = 0.0, omega = 0.0;
+      for (int i = 0; i < n; ++i) {
+        omega += qd[i];
+        T += 0.5 * c.links[i].mass * v.col(i).squaredNorm() +
+             0.5 * c.links[i].inertia * omega * omega;
+      }
+      EXPECT_NEAR(rrb::kinetic_energy(c, q, qd, ws), T, 1e-7 * std::max(1.0, T));
+      // Potential energy from the same independent COM positions.
+      const Matrix2Xd r = coms(q);
+      double V = 0.0;
+      for (int i = 0; i < n; ++i) V -= c.links[i].mass * c.gravity.dot(r.col(i));
+      EXPECT_NEAR(rrb::potential_energy(c, q, ws), V, 1e-12 * std::max(1.0, std::abs(V)));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Bias forces against the Lagrangian form: h_i = sum_jk c_ijk qd_j qd_k + g_i.
+
+TEST(PlanarChainDynamics, BiasForcesMatchChristoffelForm) {
+  std::mt19937 rng(3001);
+  const double step = 1e-6;
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, n, -kPi, kPi);
+      const VectorXd qd = random_vector(rng, n, -2.0, 2.0);
+      // dM[k] = dM/dq_k by central differences; g = grad V by central differences.
+      std::vector<MatrixXd> dM(static_cast<std::size_t>(n));
+      VectorXd g(n);
+      for (int k = 0; k < n; ++k) {
+        VectorXd qp = q, qm = q;
+        qp[k] += step;
+        qm[k] -= step;
+        dM[static_cast<std::size_t>(k)] =
+            (mass_matrix(c, qp, ws) - mass_matrix(c, qm, ws)) / (2.0 * step);
+        g[k] = (rrb::potential_energy(c, qp, ws) - rrb::potential_energy(c, qm, ws)) /
+               (2.0 * step);
+      }
+      auto dm = [&](int i, int j, int k) { return dM[static_cast<std::size_t>(k)](i, j); };
+      VectorXd ref(n);
+      for (int i = 0; i < n; ++i) {
+        double v = g[i];
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k)
+            v += 0.5 * (dm(i, j, k) + dm(i, k, j) - dm(j, k, i)) * qd[j] * qd[k];
+        ref[i] = v;
+      }
+      const VectorXd h = bias(c, q, qd, ws);
+      const double scale = std::max(1.0, max_abs(ref));
+      EXPECT_LE(max_abs(h - ref), 1e-6 * scale)
+          << "h   " << h.transpose() << "\nref " << ref.transpose();
+      // Gravity alone: bias forces at rest are the gradient of the potential energy.
+      const VectorXd h0 = bias(c, q, VectorXd::Zero(n), ws);
+      EXPECT_LE(max_abs(h0 - g), 1e-6 * std::max(1.0, max_abs(g)))
+          << "h(qd=0) " << h0.transpose() << "\ngrad V  " << g.transpose();
+    }
+  }
+}
+
+TEST(PlanarChainDynamics, NoGravityMeansNoStaticBias) {
+  std::mt19937 rng(3002);
+  for (const auto& tc : test_chains()) {
+    if (tc.chain.gravity.norm() != 0.0) continue;
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, c.dof(), -kPi, kPi);
+      EXPECT_LE(max_abs(bias(c, q, VectorXd::Zero(c.dof()), ws)), 1e-12);
+      EXPECT_NEAR(rrb::potential_energy(c, q, ws), 0.0, 1e-15);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. RNEA consistency with CRBA: tau = M qdd + h, and M from unit accelerations.
+
+TEST(PlanarChainDynamics, InverseDynamicsEqualsMassMatrixTimesQddPlusBias) {
+  std::mt19937 rng(4001);
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, n, -kPi, kPi);
+      const VectorXd qd = random_vector(rng, n, -2.0, 2.0);
+      const VectorXd qdd = random_vector(rng, n, -5.0, 5.0);
+      const VectorXd tau = rnea(c, q, qd, qdd, ws);
+      const VectorXd ref = mass_matrix(c, q, ws) * qdd + bias(c, q, qd, ws);
+      const double scale = std::max(1.0, max_abs(ref));
+      EXPECT_LE(max_abs(tau - ref), 1e-10 * scale)
+          << "tau " << tau.transpose() << "\nref " << ref.transpose();
+    }
+  }
+}
+
+TEST(PlanarChainDynamics, MassMatrixColumnsFromUnitAccelerationRnea) {
+  std::mt19937 rng(4002);
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, n, -kPi, kPi);
+      const VectorXd zero = VectorXd::Zero(n);
+      const VectorXd tau0 = rnea(c, q, zero, zero, ws);
+      MatrixXd Mr(n, n);
+      for (int j = 0; j < n; ++j) Mr.col(j) = rnea(c, q, zero, VectorXd::Unit(n, j), ws) - tau0;
+      const MatrixXd M = mass_matrix(c, q, ws);
+      EXPECT_LE(max_abs(M - Mr), 1e-10 * max_abs(M)) << "CRBA\n" << M << "\nRNEA\n" << Mr;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 5. Energy balance along a simulated motion (RK4 of the forward dynamics).
+
+struct SimResult {
+  double max_balance_error = 0.0;  // max_t |E(t) - E(0) - W(t)|
+  double energy_scale = 0.0;       // max_t of T, |V - V0|, |W|
+  bool finite = true;              // every state and energy stayed finite
+};
+
+// Integrates qdd = M^-1 (tau(t) - h) with the work W = int tau . qd as an extra state.
+template <class Torque>
+SimResult simulate_energy_balance(const PlanarChain& c, const VectorXd& q0, const VectorXd& qd0,
+                                  Torque torque, double duration, double dt) {
+  const int n = c.dof();
+  ChainWorkspace ws(c);
+  MatrixXd M(n, n);
+  VectorXd h(n);
+  // State x = [q, qd, W].
+  auto f = [&](double t, const VectorXd& x) {
+    const VectorXd q = x.head(n), qd = x.segment(n, n);
+    rrb::mass_matrix(c, q, ws, M);
+    rrb::bias_forces(c, q, qd, ws, h);
+    const VectorXd tau = torque(t);
+    VectorXd dx(2 * n + 1);
+    dx.head(n) = qd;
+    dx.segment(n, n) = M.llt().solve(tau - h);
+    dx[2 * n] = tau.dot(qd);
+    return dx;
+  };
+  auto energy = [&](const VectorXd& x) {
+    return rrb::kinetic_energy(c, x.head(n), x.segment(n, n), ws) +
+           rrb::potential_energy(c, x.head(n), ws);
+  };
+  VectorXd x(2 * n + 1);
+  x << q0, qd0, 0.0;
+  const double E0 = energy(x), V0 = rrb::potential_energy(c, q0, ws);
+  SimResult r;
+  const int steps = static_cast<int>(std::lround(duration / dt));
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    const VectorXd k1 = f(t, x);
+    const VectorXd k2 = f(t + 0.5 * dt, x + 0.5 * dt * k1);
+    const VectorXd k3 = f(t + 0.5 * dt, x + 0.5 * dt * k2);
+    const VectorXd k4 = f(t + dt, x + dt * k3);
+    x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    const double E = energy(x), W = x[2 * n];
+    const double T = rrb::kinetic_energy(c, x.head(n), x.segment(n, n), ws);
+    const double V = rrb::potential_energy(c, x.head(n), ws);
+    if (!x.allFinite() || !std::isfinite(E) || !std::isfinite(T) || !std::isfinite(V)) {
+      r.finite = false;
+      break;
+    }
+    r.max_balance_error = std::max(r.max_balance_error, std::abs(E - E0 - W));
+    r.energy_scale = std::max({r.energy_scale, T, std::abs(V - V0), std::abs(W)});
+  }
+  return r;
+}
+
+TEST(PlanarChainDynamics, EnergyBalanceUnderSinusoidalTorque) {
+  for (const Vector2d& grav : {Vector2d(0.0, -9.81), Vector2d(1.3, -9.2)}) {
+    SCOPED_TRACE(grav.transpose());
+    const PlanarChain c = make_chain(3, grav, 5001);
+    const VectorXd q0 = (VectorXd(3) << 0.3, -0.7, 1.1).finished();
+    const VectorXd qd0 = (VectorXd(3) << 0.5, -0.2, 0.8).finished();
+    const std::array<double, 3> amp{12.0, -6.0, 3.0}, w{2.1, 3.7, 5.3}, ph{0.2, 1.0, -0.6};
+    auto torque = [&](double t) {
+      VectorXd tau(3);
+      for (int i = 0; i < 3; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        tau[i] = amp[k] * std::sin(w[k] * t + ph[k]);
+      }
+      return tau;
+    };
+    const SimResult r = simulate_energy_balance(c, q0, qd0, torque, 1.0, 1e-4);
+    ASSERT_TRUE(r.finite);
+    ASSERT_GT(r.energy_scale, 1.0);  // the motion is not trivial
+    EXPECT_LE(r.max_balance_error, 1e-6 * r.energy_scale)
+        << "error " << r.max_balance_error << " scale " << r.energy_scale;
+  }
+}
+
+TEST(PlanarChainDynamics, EnergyConservedWithoutTorque) {
+  for (const Vector2d& grav : {Vector2d(0.0, -9.81), Vector2d(1.3, -9.2)}) {
+    SCOPED_TRACE(grav.transpose());
+    const PlanarChain c = make_chain(3, grav, 5002);
+    const VectorXd q0 = (VectorXd(3) << -0.4, 0.9, -1.3).finished();
+    const VectorXd qd0 = (VectorXd(3) << 1.0, -0.5, 0.3).finished();
+    auto torque = [](double) { return VectorXd::Zero(3).eval(); };
+    const SimResult r = simulate_energy_balance(c, q0, qd0, torque, 1.0, 1e-4);
+    ASSERT_TRUE(r.finite);
+    ASSERT_GT(r.energy_scale, 1.0);
+    EXPECT_LE(r.max_balance_error, 1e-6 * r.energy_scale)
+        << "drift " << r.max_balance_error << " scale " << r.energy_scale;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6. Textbook two-link arm.
+
+TEST(PlanarChainDynamics, TwoLinkClosedForm) {
+  std::mt19937 rng(6001);
+  for (const double gmag : {9.81, 0.0, 3.7}) {
+    for (unsigned seed : {61u, 62u, 63u}) {
+      SCOPED_TRACE("g = " + std::to_string(gmag) + " seed " + std::to_string(seed));
+      const PlanarChain c = make_chain(2, Vector2d(0.0, -gmag), seed);
+      ChainWorkspace ws(c);
+      const double m1 = c.links[0].mass, m2 = c.links[1].mass;
+      const double l1 = c.links[0].length;
+      const double a1 = c.links[0].com, a2 = c.links[1].com;
+      const double I1 = c.links[0].inertia, I2 = c.links[1].inertia;
+      for (int s = 0; s < kStates; ++s) {
+        const VectorXd q = random_vector(rng, 2, -kPi, kPi);
+        const VectorXd qd = random_vector(rng, 2, -3.0, 3.0);
+        const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
+        const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
+        Eigen::Matrix2d Mref;
+        Mref(0, 0) = I1 + I2 + m1 * a1 * a1 + m2 * (l1 * l1 + a2 * a2 + 2.0 * l1 * a2 * c2);
+        Mref(0, 1) = Mref(1, 0) = I2 + m2 * (a2 * a2 + l1 * a2 * c2);
+        Mref(1, 1) = I2 + m2 * a2 * a2;
+        Eigen::Vector2d href;
+        href[0] = -m2 * l1 * a2 * s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) +
+                  (m1 * a1 + m2 * l1) * gmag * c1 + m2 * a2 * gmag * c12;
+        href[1] = m2 * l1 * a2 * s2 * qd[0] * qd[0] + m2 * a2 * gmag * c12;
+        const MatrixXd M = mass_matrix(c, q, ws);
+        const VectorXd h = bias(c, q, qd, ws);
+        EXPECT_LE(max_abs(M - Mref), 1e-12 * max_abs(Mref)) << "M\n" << M << "\nref\n" << Mref;
+        EXPECT_LE(max_abs(h - href),
+                  1e-12 * std::max(1.0, max_abs(href)))
+            << "h " << h.transpose() << "\nref " << href.transpose();
+      }
+    }
+  }
+}
+
+}  // namespace
