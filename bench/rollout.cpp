@@ -126,6 +126,11 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     return r.ok();
   };
 
+  auto peak_normalised = [&](const VectorXd& torque) {
+    normalised_torque(p.robot, torque, tau_norm);
+    return tau_norm.cwiseAbs().maxCoeff();
+  };
+
   bool ok = true;
   for (int k = 0; k < steps && ok; ++k) {
     const auto step_start = Clock::now();
@@ -135,6 +140,14 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     // Classic RK4 on (q, q_dot); q_new = q + h qd + h^2/6 (a1 + a2 + a3).
     ok = stage(t0, piece, q, qd, a1, tau, true);
     if (!ok) break;
+    if (const double peak = peak_normalised(tau); peak > options.divergence_limit) {
+      // The diverged node is not recorded: the summary describes the run up to it.
+      fail(StepResult::failure(Status::solver_error, "the torques diverged: max |tau'| = " + format_number(peak) +
+                                                         " > " + format_number(options.divergence_limit)),
+           t0);
+      ok = false;
+      break;
+    }
     record_node(t0);
     qs = q + 0.5 * h * qd;
     qds = qd + 0.5 * h * a1;

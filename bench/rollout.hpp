@@ -15,6 +15,9 @@ namespace rrb {
 struct RolloutOptions {
   bool record_series = false;  // keep q, qd, qdd, tau, ... at every node
   double time_limit_s = 0.0;   // wall-clock limit of the rollout; 0 means none
+  // A run whose peak |tau'| exceeds this has diverged (an unstable self-motion, a near-singular
+  // system): it stops with status solver_error rather than carry torques of 1e100 to the results.
+  double divergence_limit = 1e6;
 };
 
 // Per-node series. Node k is time t[k]; the last node is the end of the run.
