@@ -28,7 +28,8 @@ int cmd_list() {
   }
   std::cout << "\nMethods:\n";
   for (const auto& m : method_registry().list()) {
-    std::cout << "  " << m.name << (m.kind == MethodKind::whole_path ? "  [whole path]" : "") << "\n    "
+    std::cout << "  " << m.name << (m.kind == MethodKind::whole_path ? "  [whole path]" : "")
+              << (m.exact_tracking ? "" : "  [approximate tracking]") << "\n    "
               << m.summary << "\n";
     for (const auto& o : m.options)
       std::cout << "    " << o.name << " = " << o.default_value << "  (" << o.type << ", " << o.accepted

@@ -17,7 +17,10 @@ Scalar3 time_law(TimeLaw law, double t, double t0, double t1, int piece) {
   const double D = t1 - t0;
   const double u = (t - t0) / D;
   Scalar3 r;
-  if (law == TimeLaw::quintic) {
+  if (law == TimeLaw::constant) {
+    r.s = u;
+    r.sd = 1.0 / D;
+  } else if (law == TimeLaw::quintic) {
     r.s = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
     r.sd = 30.0 * u * u * (1.0 - u) * (1.0 - u) / D;
     r.sdd = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (D * D);
@@ -79,13 +82,13 @@ PathPoint StraightLinePath::eval(double t, int piece) const {
 }
 
 CirclePath::CirclePath(Eigen::Vector2d centre, double radius, double start_angle,
-                       double revolutions, double t0, double t1)
-    : centre_(centre), radius_(radius), start_angle_(start_angle), revolutions_(revolutions) {
+                       double revolutions, double t0, double t1, TimeLaw law)
+    : centre_(centre), radius_(radius), start_angle_(start_angle), revolutions_(revolutions), law_(law) {
   breaks_ = {t0, t1};
 }
 
 PathPoint CirclePath::eval(double t, int /*piece*/) const {
-  const Scalar3 s = time_law(TimeLaw::quintic, t, breaks_.front(), breaks_.back(), 0);
+  const Scalar3 s = time_law(law_, t, breaks_.front(), breaks_.back(), 0);
   const double span = 2.0 * std::numbers::pi * revolutions_;
   const double th = start_angle_ + span * s.s, thd = span * s.sd, thdd = span * s.sdd;
   const Eigen::Vector2d u(std::cos(th), std::sin(th)), v(-u.y(), u.x());

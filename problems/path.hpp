@@ -52,8 +52,9 @@ class PiecewisePolynomialPath final : public Path {
 
 // Scalar time law s(t) from 0 to 1 over [t0, t1], at rest at both ends.
 enum class TimeLaw {
-  quintic,   // s = 10 u^3 - 15 u^4 + 6 u^5, u = (t - t0)/(t1 - t0): zero velocity and acceleration at the ends
-  bang_bang  // constant acceleration to the midpoint, constant deceleration after (two pieces)
+  quintic,    // s = 10 u^3 - 15 u^4 + 6 u^5, u = (t - t0)/(t1 - t0): zero velocity and acceleration at the ends
+  bang_bang,  // constant acceleration to the midpoint, constant deceleration after (two pieces)
+  constant    // s = u: constant rate, not at rest at the ends (circles only)
 };
 
 class StraightLinePath final : public Path {
@@ -67,17 +68,19 @@ class StraightLinePath final : public Path {
   TimeLaw law_;
 };
 
-// X = centre + radius (cos theta, sin theta), theta = start_angle + 2 pi revolutions s(t), quintic s.
+// X = centre + radius (cos theta, sin theta), theta = start_angle + 2 pi revolutions s(t), with a
+// quintic s (at rest at both ends) or a constant rate.
 class CirclePath final : public Path {
  public:
   CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions,
-             double t0, double t1);
+             double t0, double t1, TimeLaw law = TimeLaw::quintic);
   using Path::eval;
   PathPoint eval(double t, int piece) const override;
 
  private:
   Eigen::Vector2d centre_;
   double radius_, start_angle_, revolutions_;
+  TimeLaw law_;
 };
 
 }  // namespace rrb

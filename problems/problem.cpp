@@ -114,7 +114,7 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
                                               t0, t1);
   }
   if (type == "circle") {
-    p.only_keys({"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "t0",
+    p.only_keys({"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0",
                  "t1", "note"});
     const auto [t0, t1] = parse_span(p, duration);
     double a0 = 0.0;
@@ -122,8 +122,14 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
       p.fail("one of start_angle (rad) and start_angle_deg", "both");
     if (p.has("start_angle")) a0 = p.at("start_angle").number();
     if (p.has("start_angle_deg")) a0 = p.at("start_angle_deg").number() * std::numbers::pi / 180.0;
+    TimeLaw law = TimeLaw::quintic;
+    if (const auto l = p.find("law")) {
+      const std::string s = l->string();
+      if (s == "constant") law = TimeLaw::constant;
+      else if (s != "quintic") l->fail("\"quintic\" or \"constant\"");
+    }
     return std::make_shared<CirclePath>(p.at("centre").vector(2), p.at("radius").positive(), a0,
-                                        p.at("revolutions").number(), t0, t1);
+                                        p.at("revolutions").number(), t0, t1, law);
   }
   type_field.fail("\"piecewise-polynomial\", \"line\" or \"circle\"");
 }

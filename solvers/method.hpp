@@ -48,6 +48,7 @@ enum class MethodKind { local, whole_path };
 struct MethodInfo {
   std::string name, summary;
   MethodKind kind = MethodKind::local;
+  bool exact_tracking = true;  // J q_ddot = b at every stage (false: approximate by design)
   std::vector<OptionDoc> options;
 };
 
@@ -86,7 +87,10 @@ struct LocalMethodRegistration {
       O::declare(b);
       return b;
     }();
-    method_registry().add({name, summary, MethodKind::local, binder.docs()},
+    // A method that tracks only approximately says so with `static constexpr bool kExactTracking = false;`.
+    bool exact = true;
+    if constexpr (requires { M::kExactTracking; }) exact = M::kExactTracking;
+    method_registry().add({name, summary, MethodKind::local, exact, binder.docs()},
                           [](const OptionText& text) {
                             const O o = binder.parse(text);
                             return MadeMethod{std::make_unique<M>(o), binder.to_json(o)};

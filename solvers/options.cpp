@@ -49,7 +49,7 @@ long long parse_integer_text(const std::string& name, const std::string& text, c
   const auto* end = text.data() + text.size();
   const auto r = std::from_chars(text.data(), end, v);
   if (text.empty() || r.ec != std::errc() || r.ptr != end)
-    throw OptionError(name, "an " + accepted, text.empty() ? "nothing" : text);
+    throw OptionError(name, "an integer in " + accepted, text.empty() ? "nothing" : text);
   return v;
 }
 

@@ -71,11 +71,11 @@ class OptionBinder {
         [field](const O& o) { return nlohmann::json(o.*field); });
   }
   void integer(const char* name, int O::*field, const char* doc, int lo, int hi) {
-    const std::string accepted = "integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    const std::string accepted = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     add(name, "integer", accepted, doc,
         [field, lo, hi, accepted, n = std::string(name)](O& o, const std::string& text) {
           const long long v = detail::parse_integer_text(n, text, accepted);
-          if (v < lo || v > hi) throw OptionError(n, "an " + accepted, text);
+          if (v < lo || v > hi) throw OptionError(n, "an integer in " + accepted, text);
           o.*field = static_cast<int>(v);
         },
         [field](const O& o) { return nlohmann::json(o.*field); });

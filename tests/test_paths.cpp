@@ -88,5 +88,17 @@ TEST(Paths, CircleStaysOnItsCircle) {
   EXPECT_LT(path.eval(4.0).xd.norm(), 1e-14);
 }
 
+TEST(Paths, CircleAtAConstantRate) {
+  const Eigen::Vector2d c(0.0, 0.0);
+  CirclePath path(c, 0.5, 0.0, 2.0, 0.0, 4.0, TimeLaw::constant);
+  expect_derivatives(path, 1e-7);
+  const double w = 2 * std::numbers::pi * 2.0 / 4.0;
+  for (double t : {0.0, 1.3, 4.0}) {
+    EXPECT_NEAR(path.eval(t).xd.norm(), 0.5 * w, 1e-14);          // constant speed
+    EXPECT_NEAR(path.eval(t).xdd.norm(), 0.5 * w * w, 1e-13);     // centripetal only
+  }
+  EXPECT_LT((path.eval(4.0).x - path.eval(0.0).x).norm(), 1e-14);  // whole revolutions
+}
+
 }  // namespace
 }  // namespace rrb

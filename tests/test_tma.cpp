@@ -1,0 +1,175 @@
+// The torque modification algorithm: the band after each modification, the d torque relations
+// between modifications, the trend of the paper's Table 2, and its failures as statuses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bench/rollout.hpp"
+#include "solvers/method.hpp"
+
+namespace rrb {
+namespace {
+
+// Records every stage's torque with the index of the step it belongs to, and which steps re-planned.
+class Recorder final : public LocalMethod {
+ public:
+  explicit Recorder(LocalMethod& inner) : inner_(inner) {}
+  std::vector<VectorXd> taus;
+  std::vector<int> step_of;
+  std::vector<int> plan_steps;  // steps whose begin_step planned relations (a "plan" event)
+  int step = -1;
+  void reset(const Problem& p) override { inner_.reset(p); }
+  StepResult begin_step(const StageData& s, EventLog& e) override {
+    ++step;
+    const std::size_t before = e.size();
+    const StepResult r = inner_.begin_step(s, e);
+    for (std::size_t i = before; i < e.size(); ++i)
+      if (e[i].type == "plan") {
+        plan_steps.push_back(step);
+        break;
+      }
+    return r;
+  }
+  nlohmann::json counters() const override { return inner_.counters(); }
+  StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
+    const StepResult r = inner_.evaluate(s, qdd, tau);
+    if (r.ok()) {
+      taus.push_back(tau);
+      step_of.push_back(step);
+    }
+    return r;
+  }
+
+ private:
+  LocalMethod& inner_;
+};
+
+// In the band of eq. 12, computed here from the definition.
+bool band(const std::vector<double>& tn, double r) {
+  double eps = 0;
+  for (double v : tn) eps += std::abs(v) / static_cast<double>(tn.size());
+  for (double v : tn)
+    if (std::abs(v) < (1 - r) * eps - 1e-12 || std::abs(v) > (1 + r) * eps + 1e-12) return false;
+  return true;
+}
+
+RunRecord run(const Problem& p, const OptionText& o, Recorder** rec_out = nullptr) {
+  static MadeMethod m;
+  static std::unique_ptr<Recorder> rec;
+  m = method_registry().make("tma", o);
+  rec = std::make_unique<Recorder>(*m.method);
+  rec->reset(p);
+  RunRecord r = rollout(p, *rec, {});
+  if (rec_out) *rec_out = rec.get();
+  return r;
+}
+
+TEST(Tma, EveryConvergedModificationEndsInTheBand) {
+  for (const auto& name : catalogue_names()) {
+    const Problem p = load_catalogue_problem(name);
+    const RunRecord r = run(p, {});
+    int converged = 0, modifications = 0;
+    for (const Event& e : r.events) {
+      if (e.type != "modification") continue;
+      ++modifications;
+      const auto after = e.data["tau_norm_after"].get<std::vector<double>>();
+      if (e.data["converged"].get<bool>()) {
+        ++converged;
+        EXPECT_TRUE(band(after, 0.23)) << name << " t = " << e.t;
+        EXPECT_LE(e.data["iterations"].get<int>(), 200);
+      } else {
+        EXPECT_FALSE(band(after, 0.23)) << "a loop marked unconverged ended in the band";
+      }
+    }
+    EXPECT_EQ(modifications, r.counters["modifications"].get<int>()) << name;
+    EXPECT_EQ(modifications - converged, r.counters["accepted_unconverged"].get<int>()) << name;
+  }
+}
+
+TEST(Tma, RelationsHoldBetweenModificationsAndTrackingIsExact) {
+  for (const auto& name : catalogue_names()) {
+    const Problem p = load_catalogue_problem(name);
+    const int n = p.robot.dof(), d = n - 2;
+    Recorder* rec = nullptr;
+    const RunRecord r = run(p, {}, &rec);
+    ASSERT_FALSE(rec->plan_steps.empty()) << name;
+    // Each interval from one plan to the next: tau* is the first torque of the interval; at least d
+    // pairs keep tau_a / tau*_a = tau_b / tau*_b at every stage.
+    int intervals_checked = 0;
+    for (std::size_t k = 0; k < rec->plan_steps.size(); ++k) {
+      const int first = rec->plan_steps[k];
+      const int last = k + 1 < rec->plan_steps.size() ? rec->plan_steps[k + 1] : 1 << 30;
+      std::vector<const VectorXd*> in;
+      for (std::size_t i = 0; i < rec->taus.size(); ++i)
+        if (rec->step_of[i] >= first && rec->step_of[i] < last) in.push_back(&rec->taus[i]);
+      if (in.size() < 8) continue;  // an interval of one step says little
+      const VectorXd& ref = *in.front();
+      int holding = 0;
+      for (int a = 0; a < n; ++a)
+        for (int b = a + 1; b < n; ++b) {
+          double worst = 0;
+          for (const VectorXd* t : in) {
+            const double num = std::abs((*t)[a] * ref[b] - (*t)[b] * ref[a]);
+            const double den = std::abs((*t)[a] * ref[b]) + std::abs((*t)[b] * ref[a]);
+            worst = std::max(worst, num / den);
+          }
+          if (worst < 1e-9) ++holding;
+        }
+      EXPECT_GE(holding, d) << name << " interval from step " << first;
+      ++intervals_checked;
+    }
+    EXPECT_GT(intervals_checked, 0) << name;
+    RecordProperty(name + "_intervals", intervals_checked);
+  }
+}
+
+TEST(Tma, Table2TrendAtThePaperStart) {
+  // Raising r cuts the loop's steps and raises beta (paper Table 2: 28 steps and beta 0.165 at
+  // r = 0.15, 9 steps and beta 0.348 at r = 0.40).
+  const Problem p = load_catalogue_problem("paper-3r");
+  int prev_iterations = 1 << 30;
+  double prev_beta = -1;
+  for (const char* r : {"0.15", "0.2", "0.25", "0.3", "0.35", "0.4"}) {
+    const RunRecord run_r = run(p, {{"r", r}});
+    ASSERT_FALSE(run_r.events.empty());
+    const Event& e = run_r.events.front();
+    ASSERT_EQ(e.t, 0.0);
+    ASSERT_TRUE(e.data["converged"].get<bool>()) << "r = " << r;
+    const int it = e.data["iterations"].get<int>();
+    const double beta = e.data["beta_after"].get<double>();
+    EXPECT_LE(it, prev_iterations) << "r = " << r;
+    EXPECT_GE(beta, prev_beta) << "r = " << r;
+    EXPECT_LT(beta, e.data["beta_before"].get<double>()) << "the modification lowers beta";
+    prev_iterations = it;
+    prev_beta = beta;
+    std::cout << "r = " << r << ": " << it << " loop steps, beta " << beta << "\n";
+  }
+}
+
+TEST(Tma, UnconvergedLoopFailsTheRunWhenAskedWithItsState) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  const RunRecord r = run(p, {{"on_not_converged", "fail"}});
+  EXPECT_EQ(r.status, Status::not_converged);
+  EXPECT_NE(r.message.find("q = ["), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("t = "), std::string::npos) << r.message;
+  // A bound of one iteration cannot reach the band from the minimum-norm start.
+  const RunRecord one = run(p, {{"on_not_converged", "fail"}, {"max_iterations", "1"}});
+  EXPECT_EQ(one.status, Status::not_converged);
+  EXPECT_EQ(one.summary.steps, 0);
+}
+
+TEST(Tma, StretchedArmIsReportedSingular) {
+  // The arm starts straight (J has rank 1) and the path pulls it in.
+  nlohmann::json j = load_catalogue_problem("paper-3r").content;
+  j["initial"] = {{"q_deg", {0, 0, 0}}, {"qd", {0, 0, 0}}};
+  j["path"] = {{"type", "line"}, {"start", {3.0, 0}}, {"end", {2.8, 0.1}}, {"law", "quintic"}};
+  j["duration"] = 1.0;
+  const Problem p = parse_problem(j, "stretch.json");
+  const RunRecord r = run(p, {});
+  EXPECT_EQ(r.status, Status::singular) << r.message;
+  EXPECT_NE(r.message.find("t = 0 s"), std::string::npos) << r.message;
+  EXPECT_TRUE(std::isfinite(r.summary.tau_norm_peak));
+}
+
+}  // namespace
+}  // namespace rrb
