@@ -7,7 +7,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DRRB_WERROR=ON
 endif
 
-.PHONY: deps build run test clean
+.PHONY: deps build run test results clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -18,7 +18,12 @@ build: deps
 
 # The default suite: the paper's problem with every registered method.
 run: build
-	$(BUILD)/bench/rrbench run -p paper-3r --all-methods --out results/latest.json
+	$(BUILD)/bench/rrbench run -p paper-3r --out results/latest.json
+
+# Regenerates what results/ holds from the code as it is.
+results: build
+	$(BUILD)/bench/rrbench run -p paper-3r --out results/latest.json
+	$(BUILD)/bench/rrbench paper-note --out results/paper-3r.md
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -1,5 +1,5 @@
 # Runner, results and the rrbench executable.
-add_library(rrb_bench rollout.cpp results.cpp runner.cpp)
+add_library(rrb_bench rollout.cpp results.cpp runner.cpp paper_note.cpp)
 add_dependencies(rrb_bench rrb_git_version)
 target_include_directories(rrb_bench PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rrb_bench PUBLIC rrb_solvers PRIVATE rrb_warnings)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bench/paper_note.hpp"
 #include "bench/results.hpp"
 #include "bench/runner.hpp"
 #include "problems/json_input.hpp"
@@ -112,6 +113,10 @@ int main(int argc, char** argv) {
   run->add_option("--time-limit", ra.time_limit, "Wall-clock limit of each run in seconds (0: none)")
       ->check(CLI::NonNegativeNumber);
 
+  std::string note_out;
+  auto* note = app.add_subcommand("paper-note", "Write the paper comparison note (results/paper-3r.md)");
+  note->add_option("--out", note_out, "Markdown file to write (atomically); stdout when absent");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -121,6 +126,12 @@ int main(int argc, char** argv) {
   try {
     if (list->parsed()) return cmd_list();
     if (run->parsed()) return cmd_run(ra);
+    if (note->parsed()) {
+      const std::string text = paper_note();
+      if (note_out.empty()) std::cout << text;
+      else write_file_atomically(note_out, text);
+      return 0;
+    }
   } catch (const InputError& e) {
     std::cerr << "rrbench: " << e.what() << "\n";
     return 2;
