@@ -64,8 +64,7 @@ int cmd_run(const RunArgs& a) {
     }
   }
   if (specs.empty())
-    for (const auto& m : method_registry().list())
-      if (m.kind == MethodKind::local) specs.push_back(parse_method_spec(m.name));
+    for (const auto& m : method_registry().list()) specs.push_back(parse_method_spec(m.name));
   if (!a.out.empty()) {
     const std::filesystem::path dir = std::filesystem::path(a.out).parent_path();
     if (!dir.empty() && !std::filesystem::is_directory(dir))
@@ -106,7 +105,7 @@ int main(int argc, char** argv) {
   run->add_option("-p,--problem", ra.problems, "Catalogue problem name (repeatable; default paper-3r)");
   run->add_option("--problem-file", ra.problem_files, "Problem JSON file (repeatable)");
   run->add_option("-s,--solver", ra.solvers,
-                  "Method with options, NAME[:k=v,...] (repeatable; default every local method)");
+                  "Method with options, NAME[:k=v,...] (repeatable; default every registered method)");
   run->add_option("--out", ra.out, "Write the results JSON here (atomically)");
   run->add_flag("--series", ra.series, "Record per-node series in the JSON");
   run->add_option("--repeat", ra.repeat, "Run each cell N times and pool the timings")->check(CLI::Range(1, 1000));

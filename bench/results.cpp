@@ -75,7 +75,7 @@ nlohmann::json run_to_json(const Problem& p, const std::string& solver, const nl
       {"problem", p.name},
       {"problem_sha256", p.sha256},
       {"solver", solver},
-      {"kind", "local"},
+      {"kind", r.whole_path ? "whole_path" : "local"},
       {"options", options},
       {"status", std::string(to_string(r.status))},
       {"message", r.message},
@@ -95,6 +95,7 @@ nlohmann::json run_to_json(const Problem& p, const std::string& solver, const nl
          {{"median", s.time_per_step.median_us}, {"p95", s.time_per_step.p95_us}, {"max", s.time_per_step.max_us}}},
         {"runner_overhead_per_step_us", s.runner_overhead_per_step_us},
         {"setup_s", s.setup_s},
+        {"time_per_path_s", r.time_per_path_s},
         {"time_total_s", s.time_total_s}}},
       {"counters", r.counters},
       {"events", nlohmann::json::array()}};
@@ -154,7 +155,9 @@ std::string markdown_table(const nlohmann::json& runs) {
     << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : runs) {
     const auto& s = r.at("summary");
-    o << "| " << r.at("problem").get<std::string>() << " | " << r.value("label", r.at("solver").get<std::string>()) << " | "
+    const bool whole = r.value("kind", "local") == "whole_path";
+    o << "| " << r.at("problem").get<std::string>() << " | " << r.value("label", r.at("solver").get<std::string>())
+      << (whole ? " (whole path)" : "") << " | "
       << r.at("status").get<std::string>() << " | " << cell(s.at("eps_mean")) << " | "
       << cell(s.at("beta_mean")) << " | " << cell(s.at("tau_norm_peak")) << " | "
       << s.at("limit_violations").get<int>() << " | " << cell(s.at("path_error_max"), 3) << " | "

@@ -15,6 +15,77 @@ double micros(Clock::duration d) { return std::chrono::duration<double, std::mic
 
 bool finite(const Eigen::Ref<const VectorXd>& v) { return v.allFinite(); }
 
+// The per-node measures of a run, shared by the rollout and by whole-path trajectories.
+class NodeMeter {
+ public:
+  NodeMeter(const Problem& p, std::size_t max_nodes, bool series, RunRecord& rec)
+      : p_(p), series_(series), rec_(rec), tau_norm_(p.robot.dof()) {
+    if (!series) return;
+    const auto N = static_cast<Eigen::Index>(max_nodes);
+    const int n = p.robot.dof();
+    Series& ser = rec.series;
+    for (auto* v : {&ser.t, &ser.eps, &ser.beta, &ser.path_error}) v->reserve(max_nodes);
+    for (auto* m : {&ser.q, &ser.qd, &ser.qdd, &ser.tau, &ser.tau_norm}) m->resize(n, N);
+    ser.x.resize(2, N);
+  }
+  // tau'(tau) and its peak, in the meter's buffer.
+  double peak(const VectorXd& tau) {
+    normalised_torque(p_.robot, tau, tau_norm_);
+    return tau_norm_.cwiseAbs().maxCoeff();
+  }
+  void add(double t, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd, const VectorXd& tau,
+           const Vector2d& x, const Vector2d& x_des) {
+    RunSummary& sum = rec_.summary;
+    const double pk = peak(tau);
+    const double eps = load_mean(tau_norm_), beta = load_deviation(tau_norm_);
+    const double err = (x - x_des).norm();
+    eps_sum_ += eps;
+    beta_sum_ += beta;
+    err2_sum_ += err * err;
+    sum.eps_max = std::max(sum.eps_max, eps);
+    sum.beta_max = std::max(sum.beta_max, beta);
+    sum.tau_norm_peak = std::max(sum.tau_norm_peak, pk);
+    sum.path_error_max = std::max(sum.path_error_max, err);
+    if (pk > 1.0) ++sum.limit_violations;
+    if (series_) {
+      Series& ser = rec_.series;
+      const Eigen::Index c = sum.nodes;
+      ser.t.push_back(t);
+      ser.eps.push_back(eps);
+      ser.beta.push_back(beta);
+      ser.path_error.push_back(err);
+      ser.q.col(c) = q;
+      ser.qd.col(c) = qd;
+      ser.qdd.col(c) = qdd;
+      ser.tau.col(c) = tau;
+      ser.tau_norm.col(c) = tau_norm_;
+      ser.x.col(c) = x;
+    }
+    ++sum.nodes;
+  }
+  void finish() {
+    RunSummary& sum = rec_.summary;
+    if (sum.nodes > 0) {
+      sum.eps_mean = eps_sum_ / sum.nodes;
+      sum.beta_mean = beta_sum_ / sum.nodes;
+      sum.path_error_rms = std::sqrt(err2_sum_ / sum.nodes);
+    }
+    if (series_) {
+      Series& ser = rec_.series;
+      const int n = p_.robot.dof();
+      for (auto* m : {&ser.q, &ser.qd, &ser.qdd, &ser.tau, &ser.tau_norm}) m->conservativeResize(n, sum.nodes);
+      ser.x.conservativeResize(2, sum.nodes);
+    }
+  }
+
+ private:
+  const Problem& p_;
+  bool series_;
+  RunRecord& rec_;
+  VectorXd tau_norm_;
+  double eps_sum_ = 0.0, beta_sum_ = 0.0, err2_sum_ = 0.0;
+};
+
 }  // namespace
 
 std::vector<double> rollout_nodes(const Problem& p) {
@@ -53,6 +124,26 @@ TimingSummary summarise_times(std::vector<double> us) {
   return s;
 }
 
+RunRecord measure_trajectory(const Problem& p, const Trajectory& traj, bool record_series) {
+  RunRecord rec;
+  NodeMeter meter(p, traj.t.size(), record_series, rec);
+  ChainWorkspace ws(p.robot);
+  for (std::size_t k = 0; k < traj.t.size(); ++k) {
+    const auto c = static_cast<Eigen::Index>(k);
+    const VectorXd q = traj.q.col(c), qd = traj.qd.col(c), qdd = traj.qdd.col(c), tau = traj.tau.col(c);
+    if (!(q.allFinite() && qd.allFinite() && qdd.allFinite() && tau.allFinite())) {
+      rec.status = Status::solver_error;
+      rec.message = "t = " + format_number(traj.t[k]) + " s: the trajectory holds a non-finite value";
+      break;
+    }
+    const Vector2d x = end_effector(p.robot, q, ws);
+    meter.add(traj.t[k], q, qd, qdd, tau, x, p.path->eval(traj.t[k]).x);
+  }
+  meter.finish();
+  rec.summary.steps = std::max(0, rec.summary.nodes - 1);
+  return rec;
+}
+
 RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& options) {
   const Clock::time_point run_start = Clock::now();
   const int n = p.robot.dof();
@@ -63,49 +154,14 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
   ChainWorkspace ws(p.robot);
   StageData s(p.robot);
   VectorXd q = p.q0, qd = p.qd0;
-  VectorXd a1(n), a2(n), a3(n), a4(n), tau(n), tau_stage(n), tau_norm(n), qs(n), qds(n);
+  VectorXd a1(n), a2(n), a3(n), a4(n), tau(n), tau_stage(n), qs(n), qds(n);
   rec.step_time_us.reserve(static_cast<std::size_t>(steps));
   std::vector<double> overhead_us;
   overhead_us.reserve(static_cast<std::size_t>(steps));
-  Series& ser = rec.series;
-  if (options.record_series) {
-    const auto N = static_cast<Eigen::Index>(nodes.size());
-    for (auto* v : {&ser.t, &ser.eps, &ser.beta, &ser.path_error}) v->reserve(nodes.size());
-    for (auto* m : {&ser.q, &ser.qd, &ser.qdd, &ser.tau, &ser.tau_norm}) m->resize(n, N);
-    ser.x.resize(2, N);
-  }
-
   RunSummary& sum = rec.summary;
-  double eps_sum = 0.0, beta_sum = 0.0, err2_sum = 0.0;
+  NodeMeter meter(p, nodes.size(), options.record_series, rec);
   // Measures at a node from the first-stage values in s, a1 and tau.
-  auto record_node = [&](double t) {
-    normalised_torque(p.robot, tau, tau_norm);
-    const double eps = load_mean(tau_norm), beta = load_deviation(tau_norm);
-    const double err = (s.x - s.des.x).norm();
-    const double peak = tau_norm.cwiseAbs().maxCoeff();
-    eps_sum += eps;
-    beta_sum += beta;
-    err2_sum += err * err;
-    sum.eps_max = std::max(sum.eps_max, eps);
-    sum.beta_max = std::max(sum.beta_max, beta);
-    sum.tau_norm_peak = std::max(sum.tau_norm_peak, peak);
-    sum.path_error_max = std::max(sum.path_error_max, err);
-    if (peak > 1.0) ++sum.limit_violations;
-    if (options.record_series) {
-      const Eigen::Index c = sum.nodes;
-      ser.t.push_back(t);
-      ser.eps.push_back(eps);
-      ser.beta.push_back(beta);
-      ser.path_error.push_back(err);
-      ser.q.col(c) = s.q;
-      ser.qd.col(c) = s.qd;
-      ser.qdd.col(c) = a1;
-      ser.tau.col(c) = tau;
-      ser.tau_norm.col(c) = tau_norm;
-      ser.x.col(c) = s.x;
-    }
-    ++sum.nodes;
-  };
+  auto record_node = [&](double t) { meter.add(t, s.q, s.qd, a1, tau, s.x, s.des.x); };
   auto fail = [&](const StepResult& r, double t) {
     rec.status = r.status;
     rec.message = "t = " + format_number(t) + " s: " + r.message;
@@ -126,10 +182,6 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     return r.ok();
   };
 
-  auto peak_normalised = [&](const VectorXd& torque) {
-    normalised_torque(p.robot, torque, tau_norm);
-    return tau_norm.cwiseAbs().maxCoeff();
-  };
 
   bool ok = true;
   for (int k = 0; k < steps && ok; ++k) {
@@ -140,7 +192,7 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     // Classic RK4 on (q, q_dot); q_new = q + h qd + h^2/6 (a1 + a2 + a3).
     ok = stage(t0, piece, q, qd, a1, tau, true);
     if (!ok) break;
-    if (const double peak = peak_normalised(tau); peak > options.divergence_limit) {
+    if (const double peak = meter.peak(tau); peak > options.divergence_limit) {
       // The diverged node is not recorded: the summary describes the run up to it.
       fail(StepResult::failure(Status::solver_error, "the torques diverged: max |tau'| = " + format_number(peak) +
                                                          " > " + format_number(options.divergence_limit)),
@@ -186,15 +238,7 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
   // The end node: measured in the last piece's mode, without a step of its own.
   if (ok && stage(nodes.back(), p.path->num_pieces() - 1, q, qd, a1, tau, false)) record_node(nodes.back());
 
-  if (sum.nodes > 0) {
-    sum.eps_mean = eps_sum / sum.nodes;
-    sum.beta_mean = beta_sum / sum.nodes;
-    sum.path_error_rms = std::sqrt(err2_sum / sum.nodes);
-  }
-  if (options.record_series) {
-    for (auto* m : {&ser.q, &ser.qd, &ser.qdd, &ser.tau, &ser.tau_norm}) m->conservativeResize(n, sum.nodes);
-    ser.x.conservativeResize(2, sum.nodes);
-  }
+  meter.finish();
   sum.time_per_step = summarise_times(rec.step_time_us);
   sum.runner_overhead_per_step_us = summarise_times(overhead_us).median_us;
   rec.counters = method.counters();

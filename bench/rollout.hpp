@@ -46,6 +46,8 @@ struct RunSummary {
 };
 
 struct RunRecord {
+  bool whole_path = false;       // a whole-path method's trajectory, measured at its own times
+  double time_per_path_s = 0.0;  // whole path: the solve's wall-clock time
   Status status = Status::ok;
   std::string message;
   RunSummary summary;
@@ -60,6 +62,11 @@ std::vector<double> rollout_nodes(const Problem& p);
 
 // Runs `method` (already reset) from the problem's start state to its end.
 RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& options);
+
+// Measures a whole-path method's trajectory at its own times, as the rollout measures its nodes:
+// x from f(q), X_des from the path (the piece of each time's right side, the last piece at the end).
+// Steps are the trajectory's intervals. Timing fields are left to the caller.
+RunRecord measure_trajectory(const Problem& p, const Trajectory& traj, bool record_series);
 
 // Timing statistics of a sample of per-step times.
 TimingSummary summarise_times(std::vector<double> us);

@@ -13,6 +13,53 @@ MethodSpec parse_method_spec(const std::string& text) {
   return {text, name, options};
 }
 
+Trajectory trajectory_of(const Series& s) {
+  Trajectory t;
+  t.t = s.t;
+  t.q = s.q;
+  t.qd = s.qd;
+  t.qdd = s.qdd;
+  t.tau = s.tau;
+  return t;
+}
+
+namespace {
+
+// A whole-path method: solve (timed), then measure the trajectory like a rollout.
+RunRecord run_whole_path(const Problem& p, PathMethod& method, const RolloutOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  PathContext context;
+  context.rollout_local = [&p](const std::string& text) {
+    const MethodSpec spec = parse_method_spec(text);
+    MadeMethod m = method_registry().make(spec.method, spec.options);
+    if (!m.method) return Trajectory{};
+    m.method->reset(p);
+    RolloutOptions o;
+    o.record_series = true;
+    const RunRecord r = rollout(p, *m.method, o);
+    return r.status == Status::ok ? trajectory_of(r.series) : Trajectory{};
+  };
+  const auto t0 = Clock::now();
+  PathResult pr = method.solve(p, context);
+  const double solve_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  RunRecord r = measure_trajectory(p, pr.trajectory, options.record_series);
+  if (pr.status != Status::ok || r.status == Status::ok) {
+    r.status = pr.status;
+    r.message = pr.message;
+  }
+  r.whole_path = true;
+  r.time_per_path_s = solve_s;
+  r.events = std::move(pr.events);
+  r.counters = std::move(pr.counters);
+  r.summary.time_total_s = solve_s;
+  // Per step: the solve's time spread over the trajectory's intervals, for the same table column.
+  const double per_step = r.summary.steps > 0 ? solve_s * 1e6 / r.summary.steps : 0.0;
+  r.step_time_us.assign(static_cast<std::size_t>(std::max(1, r.summary.steps)), per_step);
+  return r;
+}
+
+}  // namespace
+
 nlohmann::json execute_run(const Problem& p, const MethodSpec& spec, const RolloutOptions& options,
                            int repeat) {
   using Clock = std::chrono::steady_clock;
@@ -22,11 +69,11 @@ nlohmann::json execute_run(const Problem& p, const MethodSpec& spec, const Rollo
   for (int rep = 0; rep < repeat; ++rep) {
     const auto t0 = Clock::now();
     MadeMethod made = method_registry().make(spec.method, spec.options);
-    made.method->reset(p);
+    if (made.method) made.method->reset(p);
     const double setup = std::chrono::duration<double>(Clock::now() - t0).count();
     RolloutOptions o = options;
     o.record_series = options.record_series && rep == 0;
-    RunRecord r = rollout(p, *made.method, o);
+    RunRecord r = made.method ? rollout(p, *made.method, o) : run_whole_path(p, *made.path_method, o);
     r.summary.setup_s = setup;
     pooled.insert(pooled.end(), r.step_time_us.begin(), r.step_time_us.end());
     if (rep == 0) {

@@ -20,6 +20,9 @@ struct MethodSpec {
 // before anything runs (the method is made once to validate).
 MethodSpec parse_method_spec(const std::string& text);
 
+// A rollout's series as a trajectory (for initialising whole-path methods).
+Trajectory trajectory_of(const Series& s);
+
 // Runs one method on one problem `repeat` times. Results other than timings are those of the first
 // repetition (runs are deterministic); timing statistics pool the steps of every repetition.
 nlohmann::json execute_run(const Problem& p, const MethodSpec& spec, const RolloutOptions& options,

@@ -14,6 +14,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "solvers/options.hpp"
@@ -43,6 +44,34 @@ class LocalMethod {
   virtual nlohmann::json counters() const { return nlohmann::json::object(); }
 };
 
+// A whole-path result: the state, acceleration and torque at given times (typically the
+// transcription's nodes), which the runner measures exactly as it measures a rollout.
+struct Trajectory {
+  std::vector<double> t;            // s, increasing, from 0 to the problem's duration
+  MatrixXd q, qd, qdd, tau;         // n x t.size()
+};
+
+struct PathResult {
+  Status status = Status::ok;
+  std::string message;
+  Trajectory trajectory;            // may be empty when the method failed
+  EventLog events;
+  nlohmann::json counters = nlohmann::json::object();  // e.g. iterations, constraint violation
+};
+
+// What the runner offers a whole-path method: a local method's trajectory for initialisation.
+struct PathContext {
+  // Rolls out a local method given as "name[:k=v,...]"; an empty trajectory if it fails early.
+  std::function<Trajectory(const std::string& spec)> rollout_local;
+};
+
+// A method that plans the whole path at once (direct transcription and the like).
+class PathMethod {
+ public:
+  virtual ~PathMethod() = default;
+  virtual PathResult solve(const Problem& problem, const PathContext& context) = 0;
+};
+
 enum class MethodKind { local, whole_path };
 
 struct MethodInfo {
@@ -54,14 +83,15 @@ struct MethodInfo {
 
 // A method made from options: the instance and every option value, defaults included.
 struct MadeMethod {
-  std::unique_ptr<LocalMethod> method;
+  std::unique_ptr<LocalMethod> method;     // set for a local method
+  std::unique_ptr<PathMethod> path_method;  // set for a whole-path method
   nlohmann::json options;
 };
 
 class MethodRegistry {
  public:
-  using LocalFactory = std::function<MadeMethod(const OptionText&)>;
-  void add(MethodInfo info, LocalFactory make);
+  using Factory = std::function<MadeMethod(const OptionText&)>;
+  void add(MethodInfo info, Factory make);
   // All methods, sorted by name.
   std::vector<MethodInfo> list() const;
   bool contains(const std::string& name) const;
@@ -71,34 +101,43 @@ class MethodRegistry {
  private:
   struct Entry {
     MethodInfo info;
-    LocalFactory make;
+    Factory make;
   };
   std::vector<Entry> entries_;
 };
 
 MethodRegistry& method_registry();
 
+// Registers M (a LocalMethod or a PathMethod with `using Options = ...` and a constructor taking
+// them) under `name`.
 template <class M>
-struct LocalMethodRegistration {
-  LocalMethodRegistration(const char* name, const char* summary) {
+struct MethodRegistration {
+  MethodRegistration(const char* name, const char* summary) {
     using O = typename M::Options;
     static const OptionBinder<O> binder = [] {
       OptionBinder<O> b;
       O::declare(b);
       return b;
     }();
+    constexpr bool whole_path = std::is_base_of_v<PathMethod, M>;
     // A method that tracks only approximately says so with `static constexpr bool kExactTracking = false;`.
     bool exact = true;
     if constexpr (requires { M::kExactTracking; }) exact = M::kExactTracking;
-    method_registry().add({name, summary, MethodKind::local, exact, binder.docs()},
+    method_registry().add({name, summary, whole_path ? MethodKind::whole_path : MethodKind::local, exact, binder.docs()},
                           [](const OptionText& text) {
                             const O o = binder.parse(text);
-                            return MadeMethod{std::make_unique<M>(o), binder.to_json(o)};
+                            MadeMethod made;
+                            if constexpr (whole_path) made.path_method = std::make_unique<M>(o);
+                            else made.method = std::make_unique<M>(o);
+                            made.options = binder.to_json(o);
+                            return made;
                           });
   }
 };
 
 #define RRB_REGISTER_LOCAL_METHOD(Class, name, summary) \
-  static const ::rrb::LocalMethodRegistration<Class> rrb_registration_##Class(name, summary)
+  static const ::rrb::MethodRegistration<Class> rrb_registration_##Class(name, summary)
+#define RRB_REGISTER_PATH_METHOD(Class, name, summary) \
+  static const ::rrb::MethodRegistration<Class> rrb_registration_##Class(name, summary)
 
 }  // namespace rrb

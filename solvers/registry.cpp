@@ -5,7 +5,7 @@
 
 namespace rrb {
 
-void MethodRegistry::add(MethodInfo info, LocalFactory make) {
+void MethodRegistry::add(MethodInfo info, Factory make) {
   if (contains(info.name)) throw std::logic_error("method registered twice: " + info.name);
   entries_.push_back({std::move(info), std::move(make)});
 }

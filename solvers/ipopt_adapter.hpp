@@ -1,0 +1,78 @@
+// The one adapter to Ipopt: a nonlinear programme described with Eigen in, a status out. It only
+// delegates (ifopt's IpoptAdapter is the model); Ipopt's headers stay in ipopt_adapter.cpp, so no
+// public header of the suite includes them.
+//
+//   minimise f(x)  subject to  x_lo <= x <= x_hi,  g_lo <= g(x) <= g_hi
+//
+// The constraint Jacobian is sparse with its structure declared once; the Hessian of the
+// Lagrangian is exact when `hessian_structure` is given and limited-memory quasi-Newton otherwise.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "solvers/status.hpp"
+
+namespace rrb {
+
+struct NlpProblem {
+  int n = 0;  // variables
+  int m = 0;  // constraints
+  Eigen::VectorXd x_lo, x_hi, g_lo, g_hi;  // use +-1e20 for no bound (Ipopt's convention)
+  Eigen::VectorXd x0;                      // starting point
+  std::vector<std::pair<int, int>> jacobian_structure;  // (row, column) of each non-zero of dg/dx
+  std::vector<std::pair<int, int>> hessian_structure;   // lower triangle (row >= column); empty: L-BFGS
+  bool linear = false;  // f linear and g affine: constant derivatives and a zero (exact) Hessian
+
+  std::function<double(const Eigen::VectorXd& x)> f;
+  std::function<void(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> grad)> grad_f;
+  std::function<void(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> g)> g;
+  // Values of dg/dx in the order of jacobian_structure.
+  std::function<void(const Eigen::VectorXd& x, Eigen::Ref<Eigen::VectorXd> values)> jacobian;
+  // Values of obj_factor * d2f + sum lambda_i d2g_i in the order of hessian_structure.
+  std::function<void(const Eigen::VectorXd& x, double obj_factor, const Eigen::VectorXd& lambda,
+                     Eigen::Ref<Eigen::VectorXd> values)>
+      hessian;
+};
+
+struct IpoptSettings {
+  double tol = 1e-10;                  // Ipopt "tol"
+  double constr_viol_tol = 1e-10;      // Ipopt "constr_viol_tol"
+  int max_iter = 500;                  // Ipopt "max_iter"
+  double max_cpu_time = 1e6;           // s, Ipopt "max_cpu_time"
+  std::string linear_solver = "mumps"; // Ipopt "linear_solver" (Debian's Ipopt ships MUMPS)
+  int print_level = 0;                 // Ipopt "print_level" (0: silent)
+  bool warm_start = false;             // start from the previous solve's primal and dual point
+};
+
+struct IpoptOutcome {
+  Status status = Status::solver_error;
+  std::string message;                 // Ipopt's return status in words
+  int iterations = 0;
+  double objective = 0.0;
+  double constraint_violation = 0.0;   // max |g - clamp(g, g_lo, g_hi)| at the solution
+  Eigen::VectorXd x;                   // the final point
+};
+
+// One Ipopt application, configured once and reused for many solves (per-step use needs that).
+class IpoptSolver {
+ public:
+  explicit IpoptSolver(const IpoptSettings& settings);
+  ~IpoptSolver();
+  IpoptSolver(const IpoptSolver&) = delete;
+  IpoptSolver& operator=(const IpoptSolver&) = delete;
+
+  // Solves `problem`. With settings.warm_start and a previous solve of the same sizes, starts from
+  // its primal-dual point instead of problem.x0.
+  IpoptOutcome solve(const NlpProblem& problem);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rrb
