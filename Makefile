@@ -7,7 +7,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DRRB_WERROR=ON
 endif
 
-.PHONY: deps build run test results clean
+.PHONY: deps build run test results sanitize fuzz clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -28,5 +28,22 @@ results: build
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRB_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake --build build-asan -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build-asan --output-on-failure -j $(JOBS)
+
+# A bounded libFuzzer run of the loaders (FUZZ_SECONDS, default 60) from the seed corpus; a crash
+# leaves its input in build-fuzz/ and fails the target.
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRB_FUZZ=ON -DRRB_BUILD_TESTS=OFF
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_problem
+	mkdir -p build-fuzz/corpus
+	cp problems/catalogue/*.json tests/bad_inputs/*.json build-fuzz/corpus/
+	cd build-fuzz && ./fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-asan build-fuzz

@@ -1,8 +1,8 @@
 # Runner, results and the rrbench executable.
-add_library(rrb_bench rollout.cpp results.cpp runner.cpp paper_note.cpp)
+add_library(rrb_bench rollout.cpp results.cpp runner.cpp paper_note.cpp start_optimiser.cpp cli.cpp)
 add_dependencies(rrb_bench rrb_git_version)
 target_include_directories(rrb_bench PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(rrb_bench PUBLIC rrb_solvers PRIVATE rrb_warnings)
+target_link_libraries(rrb_bench PUBLIC rrb_solvers PRIVATE rrb_warnings CLI11::CLI11)
 target_compile_definitions(rrb_bench PRIVATE
   RRB_VERSION="${PROJECT_VERSION}"
   RRB_COMPILER="${RRB_COMPILER}"
@@ -12,5 +12,4 @@ target_compile_definitions(rrb_bench PRIVATE
   RRB_NLOPT_VERSION="${NLopt_VERSION}")
 
 add_executable(rrbench main.cpp)
-target_link_libraries(rrbench PRIVATE rrb_bench CLI11::CLI11 rrb_warnings)
-target_compile_definitions(rrbench PRIVATE RRB_VERSION="${PROJECT_VERSION}")
+target_link_libraries(rrbench PRIVATE rrb_bench rrb_warnings)

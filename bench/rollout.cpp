@@ -224,6 +224,11 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
       break;
     }
     ++sum.steps;
+    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+      rec.interrupted = true;
+      ok = false;
+      break;
+    }
     rec.step_time_us.push_back(method_us);
     overhead_us.push_back(micros(Clock::now() - step_start) - method_us);
     if (options.time_limit_s > 0.0 &&

@@ -3,6 +3,7 @@
 // Integration), and records the per-node measures.
 #pragma once
 
+#include <atomic>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -18,6 +19,8 @@ struct RolloutOptions {
   // A run whose peak |tau'| exceeds this has diverged (an unstable self-motion, a near-singular
   // system): it stops with status solver_error rather than carry torques of 1e100 to the results.
   double divergence_limit = 1e6;
+  // Polled once a step; when it reads true the rollout stops (RunRecord::interrupted).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Per-node series. Node k is time t[k]; the last node is the end of the run.
@@ -46,6 +49,7 @@ struct RunSummary {
 };
 
 struct RunRecord {
+  bool interrupted = false;      // stopped by RolloutOptions::stop: not a result
   bool whole_path = false;       // a whole-path method's trajectory, measured at its own times
   double time_per_path_s = 0.0;  // whole path: the solve's wall-clock time
   Status status = Status::ok;

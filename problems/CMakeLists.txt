@@ -1,8 +1,11 @@
 # Robot models, paths and problem files.
 find_package(OpenSSL REQUIRED)
 add_library(rrb_problems planar_chain.cpp path.cpp load.cpp json_input.cpp problem.cpp)
-target_include_directories(rrb_problems PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(rrb_problems PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rrbench>)
 target_link_libraries(rrb_problems PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                       PRIVATE OpenSSL::Crypto rrb_warnings)
+# The catalogue: the source tree's, or the installed copy when the source tree is gone.
 target_compile_definitions(rrb_problems PRIVATE
-  RRB_DEFAULT_CATALOGUE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/catalogue")
+  RRB_DEFAULT_CATALOGUE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/catalogue"
+  RRB_INSTALLED_CATALOGUE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/rrbench/catalogue")

@@ -22,10 +22,15 @@ nlohmann::json read_json_file(const std::string& file) {
   try {
     return nlohmann::json::parse(buffer.str());
   } catch (const nlohmann::json::parse_error& e) {
-    // e.byte is the position where parsing stopped; report it with the parser's reason.
+    // The parser's reason names the line and column where it stopped.
     std::string why = e.what();
     if (const auto p = why.find("parse error"); p != std::string::npos) why = why.substr(p);
     throw InputError(file, "", "valid JSON", why);
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double (1e999) and the like.
+    std::string why = e.what();
+    if (const auto p = why.find("] "); p != std::string::npos) why = why.substr(p + 2);
+    throw InputError(file, "", "valid JSON with finite numbers", why);
   }
 }
 
@@ -69,7 +74,7 @@ JsonField JsonField::at(const char* key) const {
   if (!value_->is_object()) fail("an object");
   const auto it = value_->find(key);
   if (it == value_->end())
-    throw InputError(file_, pointer_ + "/" + escape(key), "this field", "it missing");
+    throw InputError(file_, pointer_ + "/" + escape(key), "this required field", "nothing");
   return {*it, file_, pointer_ + "/" + escape(key)};
 }
 

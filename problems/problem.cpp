@@ -224,6 +224,10 @@ Problem load_problem_file(const std::string& file) { return parse_problem(read_j
 
 std::string catalogue_dir() {
   if (const char* d = std::getenv("RRB_CATALOGUE_DIR"); d && *d) return d;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(RRB_DEFAULT_CATALOGUE_DIR, ec) &&
+      std::filesystem::is_directory(RRB_INSTALLED_CATALOGUE_DIR, ec))
+    return RRB_INSTALLED_CATALOGUE_DIR;
   return RRB_DEFAULT_CATALOGUE_DIR;
 }
 

@@ -1,16 +1,7 @@
-# The solver interface, the registry, and one file per method.
-add_library(rrb_solvers status.cpp options.cpp stage.cpp registry.cpp linalg.cpp)
+# The solver interface, the registry, the optimisation backends and one file per method. Every .cpp
+# in this folder is compiled, so adding a method is adding its file (docs/adding-a-method.md).
+file(GLOB RRB_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(rrb_solvers ${RRB_SOLVER_SOURCES})
 target_link_libraries(rrb_solvers PUBLIC rrb_problems PRIVATE rrb_warnings)
-
-# Optimisation backends: one adapter each; their headers stay private to this library.
-target_sources(rrb_solvers PRIVATE ipopt_adapter.cpp)
-
-# Infinity-norm baselines.
-target_sources(rrb_solvers PRIVATE inf_local.cpp ipopt_inf_local.cpp)
-target_link_libraries(rrb_solvers PRIVATE PkgConfig::IPOPT)
-
-# Hollerbach-Suh local torque optimisation family.
-target_sources(rrb_solvers PRIVATE hs_pinv.cpp hs_inertia_pinv.cpp hs_min_torque.cpp hs_min_torque_range.cpp
-               weighted_torque.cpp)
-# The paper's two algorithms (Sadigh and Tahmasian).
-target_sources(rrb_solvers PRIVATE weighted_pinv.cpp tma.cpp)
+# Backends: one adapter each (ipopt_adapter.cpp, nlopt_adapter.cpp); their headers stay private.
+target_link_libraries(rrb_solvers PRIVATE PkgConfig::IPOPT NLopt::nlopt)

@@ -21,3 +21,12 @@ rrb_add_test(test_cli test_cli.cpp)
 rrb_add_test(test_hs_methods test_hs_methods.cpp)
 rrb_add_test(test_methods test_methods.cpp)
 rrb_add_test(test_tma test_tma.cpp)
+rrb_add_test(test_bad_input test_bad_input.cpp)
+rrb_add_test(test_nk_inv_inertia test_nk_inv_inertia.cpp)
+rrb_add_test(test_inf_local test_inf_local.cpp)
+rrb_add_test(test_inf_global test_inf_global.cpp)
+# The installed tree and an out-of-tree method (examples/custom-method).
+add_test(NAME install.out_of_tree_method
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.out_of_tree_method PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+rrb_add_test(test_start test_start.cpp)

@@ -1,7 +1,12 @@
 // The rrbench command line end to end: results JSON, exit status 2 with one clear message on bad
 // input, and no results file created or changed by a failed run.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <cstdio>
 #include <filesystem>
@@ -106,6 +111,60 @@ TEST_F(Cli, ListShowsProblemsMethodsAndDefaults) {
   for (const char* s : {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity", "hs-pinv",
                         "min_rcond = 0.001"})
     EXPECT_NE(o.text.find(s), std::string::npos) << s;
+}
+
+// Drops what may differ between two runs of the same command: timings and the date.
+nlohmann::json without_timings(nlohmann::json j) {
+  j["provenance"].erase("date");
+  for (auto& r : j["runs"]) {
+    for (const char* k : {"time_per_step_us", "runner_overhead_per_step_us", "setup_s", "time_total_s",
+                          "time_per_path_s"})
+      r["summary"].erase(k);
+  }
+  return j;
+}
+
+TEST_F(Cli, SameRunTwiceGivesIdenticalResultsButTimings) {
+  const fs::path a = dir_ / "a.json", b = dir_ / "b.json";
+  const std::string args = "run -p paper-3r -p chain-4-gravity -s hs-pinv -s tma -s weighted-pinv:w=2 --series --out ";
+  ASSERT_EQ(rrbench(args + a.string()).status, 0);
+  ASSERT_EQ(rrbench(args + b.string()).status, 0);
+  const auto ja = without_timings(nlohmann::json::parse(slurp(a)));
+  const auto jb = without_timings(nlohmann::json::parse(slurp(b)));
+  EXPECT_EQ(ja.dump(), jb.dump());
+  EXPECT_EQ(ja["runs"].size(), 6u);
+}
+
+TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
+  const fs::path out = dir_ / "r.json";
+  // hs-pinv on the long problem takes ~20 ms; the second run is long enough to interrupt.
+  const std::string cmd = std::string(RRB_RRBENCH) +
+                          " run -p long-3r-circles -s hs-pinv -s hs-pinv:min_rcond=0.002 -s tma -s tma -s tma -s tma "
+                          "--series --out " + out.string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + cmd + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for the first result on disk, then interrupt.
+  for (int i = 0; i < 200 && !fs::exists(out); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  ASSERT_TRUE(fs::exists(out));
+  kill(pid, SIGINT);
+  int w = 0;
+  waitpid(pid, &w, 0);
+  ASSERT_TRUE(WIFEXITED(w));
+  const int rc = WEXITSTATUS(w);
+  const auto j = nlohmann::json::parse(slurp(out));  // valid JSON whatever the moment
+  if (rc == 130) {
+    EXPECT_GE(j["runs"].size(), 1u);
+    EXPECT_LT(j["runs"].size(), 6u);
+  } else {
+    EXPECT_EQ(rc, 0);  // finished before the signal arrived
+    EXPECT_EQ(j["runs"].size(), 6u);
+  }
+  for (const auto& r : j["runs"]) EXPECT_EQ(r["summary"]["steps"].get<int>() + 1, r["summary"]["nodes"].get<int>());
+  EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
 }
 
 }  // namespace
