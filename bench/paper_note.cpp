@@ -179,7 +179,9 @@ std::string paper_note() {
   o << "\n## Hollerbach-Suh instability on long-3r-circles (" << f(lp.duration, 1) << " s)\n\n"
     << "| method | status | run end (s) | peak abs(tau') first 0.2 s | peak abs(tau') whole run | ratio |\n"
     << "|---|---|---:|---:|---:|---:|\n";
-  for (const char* m : {"hs-pinv", "hs-inertia-pinv", "hs-min-torque", "hs-min-torque-range", "tma", "weighted-pinv"}) {
+  // ipopt-inf-local solves the same LP as nlopt-inf-local (same torques, 400 times slower): left out.
+  for (const char* m : {"hs-pinv", "hs-inertia-pinv", "hs-min-torque", "hs-min-torque-range", "nk-inv-inertia",
+                        "nlopt-inf-local", "tma", "weighted-pinv"}) {
     const RunRecord r = run(lp, m, {}, true);
     double early = 0;
     for (std::size_t k = 0; k < r.series.t.size() && r.series.t[k] < 0.2; ++k)

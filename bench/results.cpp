@@ -151,8 +151,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 std::string markdown_table(const nlohmann::json& runs) {
   std::ostringstream o;
   o << "| problem | method | status | eps mean | beta mean | peak abs(tau') | limit viol. | path err max (m) "
-       "| us/step median | us/step p95 |\n"
-    << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+       "| us/step median | us/step p95 | run (s) |\n"
+    << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : runs) {
     const auto& s = r.at("summary");
     const bool whole = r.value("kind", "local") == "whole_path";
@@ -162,7 +162,7 @@ std::string markdown_table(const nlohmann::json& runs) {
       << cell(s.at("beta_mean")) << " | " << cell(s.at("tau_norm_peak")) << " | "
       << s.at("limit_violations").get<int>() << " | " << cell(s.at("path_error_max"), 3) << " | "
       << cell(s.at("time_per_step_us").at("median"), 3) << " | " << cell(s.at("time_per_step_us").at("p95"), 3)
-      << " |\n";
+      << " | " << cell(s.at("time_total_s"), 3) << " |\n";
   }
   return o.str();
 }

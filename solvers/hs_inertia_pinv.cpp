@@ -28,7 +28,7 @@ class HsInertiaPinv final : public LocalMethod {
 
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
-    llt_ = Eigen::LLT<MatrixXd>(n);
+    llt_.compute(MatrixXd::Identity(n, n));  // sizes the factor (a fresh LLT(n) trips -Wmaybe-uninitialized)
     g_.resize(n, 2);
     jl_.resize(2, n);
     lq_.resize(n);

@@ -3,6 +3,8 @@
 // with status 2 and one line naming the file or option, what was expected and what was found, and
 // leaves no results file.
 #include <gtest/gtest.h>
+
+#include "run_rrbench.hpp"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -15,21 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Output {
-  int status = -1;
-  std::string text;
-};
-
-Output rrbench(const std::string& args) {
-  Output o;
-  FILE* f = popen((std::string(RRB_RRBENCH) + " " + args + " 2>&1").c_str(), "r");
-  if (!f) return o;
-  char buf[4096];
-  while (const std::size_t got = fread(buf, 1, sizeof buf, f)) o.text.append(buf, got);
-  const int w = pclose(f);
-  o.status = WIFEXITED(w) ? WEXITSTATUS(w) : -1;
-  return o;
-}
+using rrb::testing::Output;
+using rrb::testing::rrbench;
 
 const fs::path kCorpus = fs::path(RRB_SOURCE_DIR) / "tests" / "bad_inputs";
 

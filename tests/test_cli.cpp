@@ -1,6 +1,8 @@
 // The rrbench command line end to end: results JSON, exit status 2 with one clear message on bad
 // input, and no results file created or changed by a failed run.
 #include <gtest/gtest.h>
+
+#include "run_rrbench.hpp"
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,22 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Output {
-  int status = -1;
-  std::string text;
-};
-
-Output rrbench(const std::string& args) {
-  const std::string cmd = std::string(RRB_RRBENCH) + " " + args + " 2>&1";
-  Output o;
-  FILE* f = popen(cmd.c_str(), "r");
-  if (!f) return o;
-  char buf[4096];
-  while (const std::size_t got = fread(buf, 1, sizeof buf, f)) o.text.append(buf, got);
-  const int w = pclose(f);
-  o.status = WIFEXITED(w) ? WEXITSTATUS(w) : -1;
-  return o;
-}
+using rrb::testing::Output;
+using rrb::testing::rrbench;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
