@@ -35,9 +35,10 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) $(SANITIZE_EXCLUDE)
-# Ipopt's per-stage LP over the 10 s problem takes over ten minutes instrumented; the Release run
-# of `make test` covers it.
-SANITIZE_EXCLUDE ?= -E ipopt_inf_local_on_long_3r_circles
+# Ipopt's per-stage LP over the 10 s problem takes over ten minutes instrumented, and the install
+# test builds an uninstrumented project against the instrumented libraries (ASan must come first);
+# the Release run of `make test` covers both.
+SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_long_3r_circles|install\."
 
 # A bounded libFuzzer run of the loaders (FUZZ_SECONDS, default 60) from the seed corpus; a crash
 # leaves its input in build-fuzz/ and fails the target.
