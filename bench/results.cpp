@@ -74,6 +74,7 @@ nlohmann::json run_to_json(const Problem& p, const std::string& solver, const nl
   nlohmann::json j = {
       {"problem", p.name},
       {"problem_sha256", p.sha256},
+      {"dof", p.robot.dof()},
       {"solver", solver},
       {"kind", r.whole_path ? "whole_path" : "local"},
       {"options", options},
