@@ -149,6 +149,8 @@ IpoptSolver::IpoptSolver(const IpoptSettings& settings) : impl_(std::make_unique
   opts->SetIntegerValue("max_iter", settings.max_iter);
   opts->SetNumericValue("max_cpu_time", settings.max_cpu_time);
   opts->SetStringValue("linear_solver", settings.linear_solver);
+  opts->SetNumericValue("bound_relax_factor", settings.bound_relax_factor);
+  if (!settings.mu_strategy.empty()) opts->SetStringValue("mu_strategy", settings.mu_strategy);
   if (settings.warm_start) {
     opts->SetNumericValue("warm_start_bound_push", 1e-9);
     opts->SetNumericValue("warm_start_bound_frac", 1e-9);

@@ -47,6 +47,10 @@ struct IpoptSettings {
   std::string linear_solver = "mumps"; // Ipopt "linear_solver" (Debian's Ipopt ships MUMPS)
   int print_level = 0;                 // Ipopt "print_level" (0: silent)
   bool warm_start = false;             // start from the previous solve's primal and dual point
+  double bound_relax_factor = 1e-8;    // Ipopt "bound_relax_factor": bounds are loosened by this
+                                       // (relative); 0 keeps them exact, as an LP's optimum needs
+  std::string mu_strategy;             // Ipopt "mu_strategy" ("monotone", "adaptive"); empty: Ipopt's
+                                       // default (adaptive with L-BFGS, monotone with an exact Hessian)
 };
 
 struct IpoptOutcome {

@@ -4,8 +4,11 @@
 //                -s |tau_min_i| <= tau_{k,i} <= s tau_max_i,  tau_k = M(q_k) qdd_k + h(q_k, qd_k).
 // The grid, the difference scheme (second order everywhere, one-sided at the ends and at path
 // breakpoints, which are always nodes) and the derivatives are in transcription.hpp. The Hessian is
-// L-BFGS. The optimum bounds the peak |tau'| any exactly tracking method can reach on the path, at
-// this discretisation (torques are constrained at the nodes only, with O(h^2) difference errors).
+// Ipopt's L-BFGS by default; hessian=exact (second-order dual numbers) halves the iterations on
+// paper-3r and converges on long-3r-circles where L-BFGS does not in 3000 iterations, but on a
+// degenerate optimum (an arm holding still at two limits) it stops at 1.8e-4 above the optimum with
+// status ok, where L-BFGS reaches 1e-6 (docs/performance-inf-global.md). The optimum bounds the peak |tau'| any exactly
+// tracking method can reach on the path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference errors).
 //
 // Initialisation: a local method's rollout (option init) interpolated at the nodes by cubic Hermite
 // interpolation of its (q, q_dot) and projected onto the path; if that rollout fails, hs-pinv's;
@@ -33,6 +36,7 @@ struct IpoptInfGlobalOptions {
   double max_cpu_time = 600.0;              // s, Ipopt max_cpu_time
   std::string linear_solver = "mumps";      // Ipopt linear_solver
   int print_level = 0;                      // Ipopt print_level (0: silent)
+  std::string hessian = "lbfgs";            // lbfgs: Ipopt's limited-memory approximation; exact
 
   static void declare(OptionBinder<IpoptInfGlobalOptions>& b) {
     b.integer("nodes", &IpoptInfGlobalOptions::nodes,
@@ -55,6 +59,10 @@ struct IpoptInfGlobalOptions {
     b.choice("linear_solver", &IpoptInfGlobalOptions::linear_solver,
              "Ipopt's linear solver (Debian's Ipopt is built with MUMPS)", {"mumps", "ma27", "ma57", "pardiso"});
     b.integer("print_level", &IpoptInfGlobalOptions::print_level, "Ipopt print_level (0: silent)", 0, 12);
+    b.choice("hessian", &IpoptInfGlobalOptions::hessian,
+             "Hessian of the Lagrangian: lbfgs (Ipopt's limited-memory quasi-Newton) or exact (second "
+             "derivatives by forward-over-forward differentiation)",
+             {"lbfgs", "exact"});
   }
 };
 
@@ -127,7 +135,7 @@ class IpoptInfGlobal final : public PathMethod {
     const PathObjective objective = options_.objective == "peak" ? PathObjective::peak : PathObjective::sum_squares;
     std::unique_ptr<Transcription> tr;
     try {
-      tr = std::make_unique<Transcription>(p, options_.nodes, objective);
+      tr = std::make_unique<Transcription>(p, options_.nodes, objective, options_.hessian == "exact");
     } catch (const std::exception& e) {
       res.status = Status::solver_error;
       res.message = std::string("transcription: ") + e.what();
@@ -166,6 +174,11 @@ class IpoptInfGlobal final : public PathMethod {
     st.max_cpu_time = options_.max_cpu_time;
     st.linear_solver = options_.linear_solver;
     st.print_level = options_.print_level;
+    // Ipopt picks the adaptive barrier update with L-BFGS and the monotone one with an exact Hessian;
+    // measured on paper-3r, the exact Hessian needs the adaptive one too (monotone: about twice the
+    // iterations at N = 100 and 200, no convergence at N = 400), so it is set explicitly: the L-BFGS
+    // default is unchanged.
+    st.mu_strategy = "adaptive";
     IpoptSolver solver(st);
     const IpoptOutcome out = solver.solve(nlp);
 

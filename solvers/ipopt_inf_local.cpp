@@ -79,6 +79,9 @@ class IpoptInfLocal final : public LocalMethod {
     st.max_iter = o.max_iter;
     st.linear_solver = o.linear_solver;
     st.warm_start = o.warm_start;
+    // Ipopt loosens every bound by 1e-8 (relative) by default, which lets t sit up to ~1.5e-8 off
+    // the LP's optimum whatever the tolerance; the LP's bounds are exact, so keep them so.
+    st.bound_relax_factor = 0.0;
     return st;
   }
 

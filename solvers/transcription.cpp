@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 namespace rrb {
@@ -22,6 +23,32 @@ inline Dual operator*(double a, Dual b) { return {a * b.v, a * b.d}; }
 inline Dual& operator+=(Dual& a, Dual b) { return a = a + b; }
 inline Dual cos(Dual a) { return {std::cos(a.v), -std::sin(a.v) * a.d}; }
 inline Dual sin(Dual a) { return {std::sin(a.v), std::cos(a.v) * a.d}; }
+
+// Hyper-dual number (forward over forward) with two directions: v + a e1 + b e2 + ab e1 e2,
+// e1^2 = e2^2 = 0; ab carries the second derivative along (e1, e2).
+struct HDual {
+  double v = 0.0, a = 0.0, b = 0.0, ab = 0.0;
+};
+inline HDual operator+(HDual x, HDual y) { return {x.v + y.v, x.a + y.a, x.b + y.b, x.ab + y.ab}; }
+inline HDual operator-(HDual x, HDual y) { return {x.v - y.v, x.a - y.a, x.b - y.b, x.ab - y.ab}; }
+inline HDual operator-(HDual x) { return {-x.v, -x.a, -x.b, -x.ab}; }
+inline HDual operator*(HDual x, HDual y) {
+  return {x.v * y.v, x.v * y.a + x.a * y.v, x.v * y.b + x.b * y.v, x.v * y.ab + x.a * y.b + x.b * y.a + x.ab * y.v};
+}
+inline HDual operator*(double k, HDual x) { return {k * x.v, k * x.a, k * x.b, k * x.ab}; }
+inline HDual& operator+=(HDual& x, HDual y) { return x = x + y; }
+// f(x) with f' = d1, f'' = d2 at x.v.
+inline HDual chain(HDual x, double f, double d1, double d2) {
+  return {f, d1 * x.a, d1 * x.b, d1 * x.ab + d2 * x.a * x.b};
+}
+inline HDual cos(HDual x) {
+  const double c = std::cos(x.v), s = std::sin(x.v);
+  return chain(x, c, -s, -c);
+}
+inline HDual sin(HDual x) {
+  const double c = std::cos(x.v), s = std::sin(x.v);
+  return chain(x, s, c, -s);
+}
 
 // Buffers of the templated recursion, sized once.
 template <class S>
@@ -91,11 +118,18 @@ void jacobian_transpose_times(const PlanarChain& ch, const std::vector<S>& q, co
     out[j] = lambda.x() * (-(py[n] - py[j])) + lambda.y() * (px[n] - px[j]);
 }
 
+// Buffers of jacobian_transpose_times, sized once.
+template <class S>
+struct JtBuffers {
+  explicit JtBuffers(int n) : q(n), px(n + 1), py(n + 1), out(n) {}
+  std::vector<S> q, px, py, out;
+};
+
 // d (J(q)^T lambda) / d q (n x n) by forward differentiation.
 void jacobian_transpose_derivative(const PlanarChain& ch, const Ref<const VectorXd>& q, const Vector2d& lambda,
-                                   Ref<MatrixXd> d) {
+                                   Ref<MatrixXd> d, JtBuffers<Dual>& jb) {
   const int n = ch.dof();
-  std::vector<Dual> qq(n), px(n + 1), py(n + 1), out(n);
+  std::vector<Dual>&qq = jb.q, &px = jb.px, &py = jb.py, &out = jb.out;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) qq[i] = {q[i], i == j ? 1.0 : 0.0};
     jacobian_transpose_times(ch, qq, lambda, px, py, out);
@@ -127,13 +161,10 @@ std::vector<double> make_grid(const Problem& p, int intervals, std::vector<int>&
   return t;
 }
 
-}  // namespace
-
 void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
                                   const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
-                                  Ref<MatrixXd> dqdd) {
+                                  Ref<MatrixXd> dqdd, NeBuffers<Dual>& b) {
   const int n = c.dof();
-  NeBuffers<Dual> b(n);
   for (int which = 0; which < 3; ++which) {
     Ref<MatrixXd>& out = which == 0 ? dq : which == 1 ? dqd : dqdd;
     for (int j = 0; j < n; ++j) {
@@ -148,6 +179,58 @@ void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd
   }
 }
 
+// H (3n x 3n) = the Hessian of w^T tau(z) in z = (q, qd, qdd), by hyper-dual passes over the lower
+// triangle; the (qdd, qdd) and (qd, qdd) blocks are zero (tau = M(q) qdd + h(q, qd)) and skipped.
+void weighted_dynamics_hessian(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                               const Ref<const VectorXd>& qdd, const Ref<const VectorXd>& w, Ref<MatrixXd> H,
+                               NeBuffers<HDual>& b) {
+  const int n = c.dof();
+  auto seed = [&](int k, double& a, double& bb, int p, int r) {
+    a = k == p ? 1.0 : 0.0;
+    bb = k == r ? 1.0 : 0.0;
+  };
+  for (int r = 0; r < 3 * n; ++r)
+    for (int p = r; p < 3 * n; ++p) {
+      if (r >= n && p >= 2 * n) {  // (qd or qdd, qdd): zero
+        H(p, r) = H(r, p) = 0.0;
+        continue;
+      }
+      for (int i = 0; i < n; ++i) {
+        b.q[i] = {q[i]};
+        b.qd[i] = {qd[i]};
+        b.qdd[i] = {qdd[i]};
+        seed(i, b.q[i].a, b.q[i].b, p, r);
+        seed(n + i, b.qd[i].a, b.qd[i].b, p, r);
+        seed(2 * n + i, b.qdd[i].a, b.qdd[i].b, p, r);
+      }
+      newton_euler(c, b);
+      double h = 0.0;
+      for (int i = 0; i < n; ++i) h += w[i] * b.tau[i].ab;
+      H(p, r) = H(r, p) = h;
+    }
+}
+
+}  // namespace
+
+// The buffers of the differentiated recursions, sized once per transcription.
+struct Transcription::AdBuffers {
+  explicit AdBuffers(int n)
+      : ne(n), ne2(n), jt(n), jt2(n), H(3 * n, 3 * n), Hq(n, n), D0(n, n), D1(n, n), w(n), mu(n) {}
+  NeBuffers<Dual> ne;
+  NeBuffers<HDual> ne2;
+  JtBuffers<Dual> jt;
+  JtBuffers<HDual> jt2;
+  MatrixXd H, Hq, D0, D1;
+  VectorXd w, mu;
+};
+
+void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                                  const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
+                                  Ref<MatrixXd> dqdd) {
+  NeBuffers<Dual> b(c.dof());
+  inverse_dynamics_derivatives(c, q, qd, qdd, dq, dqd, dqdd, b);
+}
+
 std::vector<int> Transcription::union_of(std::initializer_list<const Stencil*> stencils, int extra) {
   std::vector<int> u;
   if (extra >= 1) u.push_back(extra);
@@ -159,7 +242,7 @@ std::vector<int> Transcription::union_of(std::initializer_list<const Stencil*> s
   return u;
 }
 
-Transcription::Transcription(const Problem& problem, int intervals, PathObjective objective)
+Transcription::Transcription(const Problem& problem, int intervals, PathObjective objective, bool exact_hessian)
     : p_(&problem),
       objective_(objective),
       n_(problem.robot.dof()),
@@ -170,7 +253,8 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
       dq_(problem.robot.dof(), problem.robot.dof()),
       dqd_(problem.robot.dof(), problem.robot.dof()),
       dqdd_(problem.robot.dof(), problem.robot.dof()),
-      J_(2, problem.robot.dof()) {
+      J_(2, problem.robot.dof()),
+      ad_(std::make_shared<AdBuffers>(problem.robot.dof())) {
   if (intervals < 0) throw std::invalid_argument("the number of intervals must be >= 0");
   std::vector<int> seg;  // first node of every segment, then the last node
   t_ = make_grid(problem, intervals, seg);
@@ -294,6 +378,50 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
     row += rows;
   }
   ncon_ = row;
+  if (exact_hessian) build_hessian_structure();
+}
+
+void Transcription::build_hessian_structure() {
+  std::map<std::pair<int, int>, int> index;
+  auto slot = [&](int r, int c) {  // r >= c
+    const auto [it, fresh] = index.try_emplace({r, c}, static_cast<int>(hstructure_.size()));
+    if (fresh) hstructure_.push_back({r, c});
+    return it->second;
+  };
+  // An n x n block between the variables of nodes a (rows) and b (columns): slots where lower.
+  auto block = [&](int a, int b, std::vector<int>& out) {
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j) {
+        const int r = var(a) + i, c = var(b) + j;
+        out.push_back(r >= c ? slot(r, c) : -1);
+      }
+  };
+  const int N = intervals();
+  hess_track_.assign(static_cast<std::size_t>(N + 1), {});
+  for (int k = 1; k <= N; ++k) block(k, k, hess_track_[static_cast<std::size_t>(k)]);
+  for (Continuity& c : cont_) {
+    c.hess_qq.clear();
+    c.hess_lq.clear();
+    block(c.node, c.node, c.hess_qq);
+    for (int r = 0; r < 2; ++r)
+      for (int j = 0; j < n_; ++j) c.hess_lq.push_back(slot(c.lambda + r, var(c.node) + j));
+  }
+  for (TorquePoint& e : points_) {
+    e.hess.clear();
+    const int cols = static_cast<int>(e.cols.size());
+    for (int ma = 0; ma < cols; ++ma)
+      for (int ja = 0; ja < n_; ++ja)
+        for (int mb = 0; mb < cols; ++mb)
+          for (int jb = 0; jb < n_; ++jb) {
+            const int r = var(e.cols[static_cast<std::size_t>(ma)]) + ja;
+            const int c = var(e.cols[static_cast<std::size_t>(mb)]) + jb;
+            e.hess.push_back(r >= c ? slot(r, c) : -1);
+          }
+  }
+  hess_u_.clear();
+  if (objective_ == PathObjective::sum_squares)
+    for (const TorquePoint& e : points_)
+      for (int i = 0; i < n_; ++i) hess_u_.push_back(slot(e.u + i, e.u + i));
 }
 
 double Transcription::limit(int i, double tau) const {
@@ -319,8 +447,9 @@ void Transcription::point_torque(const TorquePoint& e, const MatrixXd& q, Vector
 }
 
 void Transcription::point_derivatives(const TorquePoint& e, const MatrixXd& q) const {
-  point_torque(e, q, qd_, qdd_, tau_);
-  inverse_dynamics_derivatives(p_->robot, q.col(e.node), qd_, qdd_, dq_, dqd_, dqdd_);
+  apply(e.qd, q, qd_);
+  apply(e.qdd, q, qdd_);
+  inverse_dynamics_derivatives(p_->robot, q.col(e.node), qd_, qdd_, dq_, dqd_, dqdd_, ad_->ne);
 }
 
 double Transcription::objective_value(const VectorXd& x) const {
@@ -351,7 +480,7 @@ void Transcription::constraints(const VectorXd& x, Ref<VectorXd> g) const {
   const int N = intervals();
   for (int k = 1; k <= N; ++k)
     g.segment(2 * (k - 1), 2) = end_effector(p_->robot, q_.col(k), ws_) - p_->path->eval(t_[k]).x;
-  VectorXd jt(n_);
+  VectorXd& jt = ad_->w;
   for (const Continuity& c : cont_) {
     apply(c.left, q_, qd_);
     apply(c.right, q_, qdd_);  // qdd_ as a second velocity buffer
@@ -382,11 +511,11 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
     for (int r = 0; r < 2; ++r)
       for (int j = 0; j < n_; ++j) v[idx++] = J_(r, j);
   }
-  MatrixXd djt(n_, n_);
+  MatrixXd& djt = ad_->D0;
   for (const Continuity& c : cont_) {
     const Vector2d lambda = x.segment(c.lambda, 2);
     jacobian(p_->robot, q_.col(c.node), ws_, J_);
-    jacobian_transpose_derivative(p_->robot, q_.col(c.node), lambda, djt);
+    jacobian_transpose_derivative(p_->robot, q_.col(c.node), lambda, djt, ad_->jt);
     idx = c.jac;
     for (int i = 0; i < n_; ++i) {
       for (std::size_t m = 0; m < c.cols.size(); ++m)
@@ -412,6 +541,97 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
   }
 }
 
+void Transcription::hessian_values(const VectorXd& x, double obj_factor, const VectorXd& lambda,
+                                   Ref<VectorXd> v) const {
+  v.setZero();
+  if (hstructure_.empty()) return;
+  fill_q(x, q_);
+  AdBuffers& ad = *ad_;
+  const PlanarChain& ch = p_->robot;
+  auto add_block = [&](const std::vector<int>& idx, const MatrixXd& B) {
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j)
+        if (const int s = idx[static_cast<std::size_t>(i * n_ + j)]; s >= 0) v[s] += B(i, j);
+  };
+  // Hq = the Hessian in q of lx * tip_x + ly * tip_y + sum_i mu_i (J(q)^T lb)_i at q_node (one
+  // hyper-dual pass per lower entry; the tip is the last of the recursion's positions).
+  auto kinematic_hessian = [&](int node, double lx, double ly, const VectorXd* mu, const Vector2d& lb) {
+    JtBuffers<HDual>& b = ad.jt2;
+    for (int r = 0; r < n_; ++r)
+      for (int p = r; p < n_; ++p) {
+        for (int i = 0; i < n_; ++i)
+          b.q[i] = {q_(i, node), i == p ? 1.0 : 0.0, i == r ? 1.0 : 0.0, 0.0};
+        jacobian_transpose_times(ch, b.q, lb, b.px, b.py, b.out);
+        double h = lx * b.px[n_].ab + ly * b.py[n_].ab;
+        if (mu)
+          for (int i = 0; i < n_; ++i) h += (*mu)[i] * b.out[i].ab;
+        ad.Hq(p, r) = ad.Hq(r, p) = h;
+      }
+  };
+  const int N = intervals();
+  for (int k = 1; k <= N; ++k) {
+    const double lx = lambda[2 * (k - 1)], ly = lambda[2 * (k - 1) + 1];
+    if (lx == 0.0 && ly == 0.0) continue;
+    kinematic_hessian(k, lx, ly, nullptr, Vector2d::Zero());
+    add_block(hess_track_[static_cast<std::size_t>(k)], ad.Hq);
+  }
+  for (const Continuity& c : cont_) {
+    // g = qd^- - qd^+ - J(q_b)^T lambda_b: only the last term is nonlinear.
+    ad.mu = -lambda.segment(c.row, n_);
+    const Vector2d lb = x.segment(c.lambda, 2);
+    kinematic_hessian(c.node, 0.0, 0.0, &ad.mu, lb);
+    add_block(c.hess_qq, ad.Hq);
+    // d^2 / d lambda_r d q_j of mu^T J^T lambda_b = sum_i mu_i d J_{r,i} / d q_j.
+    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(1.0, 0.0), ad.D0, ad.jt);
+    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(0.0, 1.0), ad.D1, ad.jt);
+    for (int j = 0; j < n_; ++j) {
+      v[c.hess_lq[static_cast<std::size_t>(j)]] += ad.mu.dot(ad.D0.col(j));
+      v[c.hess_lq[static_cast<std::size_t>(n_ + j)]] += ad.mu.dot(ad.D1.col(j));
+    }
+  }
+  const bool peak = objective_ == PathObjective::peak;
+  for (const TorquePoint& e : points_) {
+    // The rows' multipliers over the limits: lambda^T g = w^T tau + (terms linear in s or u).
+    bool any = false;
+    for (int i = 0; i < n_; ++i) {
+      ad.w[i] = lambda[e.row + i] / ch.tau_max[i];
+      if (peak) ad.w[i] += lambda[e.row + n_ + i] / -ch.tau_min[i];
+      any = any || ad.w[i] != 0.0;
+    }
+    if (!any) continue;
+    apply(e.qd, q_, qd_);
+    apply(e.qdd, q_, qdd_);
+    weighted_dynamics_hessian(ch, q_.col(e.node), qd_, qdd_, ad.w, ad.H, ad.ne2);
+    // z = C x_cols with z_A = c_A[m] q_m, A in (q, qd, qdd): H_cols(ma ja, mb jb) = sum_AB cA cB H_z.
+    const std::size_t cols = e.cols.size();
+    const std::vector<double>* c[3] = {&e.cq, &e.cqd, &e.cqdd};
+    std::size_t idx = 0;
+    for (std::size_t ma = 0; ma < cols; ++ma)
+      for (int ja = 0; ja < n_; ++ja)
+        for (std::size_t mb = 0; mb < cols; ++mb)
+          for (int jb = 0; jb < n_; ++jb, ++idx) {
+            const int s = e.hess[idx];
+            if (s < 0) continue;
+            double h = 0.0;
+            for (int A = 0; A < 3; ++A) {
+              const double ca = (*c[A])[ma];
+              if (ca == 0.0) continue;
+              for (int B = 0; B < 3; ++B) {
+                const double cb = (*c[B])[mb];
+                if (cb != 0.0) h += ca * cb * ad.H(A * n_ + ja, B * n_ + jb);
+              }
+            }
+            v[s] += h;
+          }
+  }
+  if (!peak) {
+    std::size_t k = 0;
+    for (const TorquePoint& e : points_)
+      for (int i = 0; i < n_; ++i, ++k)
+        v[hess_u_[k]] += obj_factor * 2.0 * std::pow(ch.tau_max[i] / limit(i, x[e.u + i]), 2);
+  }
+}
+
 NlpProblem Transcription::nlp() const {
   NlpProblem p;
   p.n = nvar_;
@@ -432,6 +652,12 @@ NlpProblem Transcription::nlp() const {
   p.grad_f = [this](const VectorXd& x, Ref<VectorXd> g) { objective_gradient(x, g); };
   p.g = [this](const VectorXd& x, Ref<VectorXd> g) { constraints(x, g); };
   p.jacobian = [this](const VectorXd& x, Ref<VectorXd> v) { jacobian_values(x, v); };
+  if (!hstructure_.empty()) {
+    p.hessian_structure = hstructure_;
+    p.hessian = [this](const VectorXd& x, double obj_factor, const VectorXd& lambda, Ref<VectorXd> v) {
+      hessian_values(x, obj_factor, lambda, v);
+    };
+  }
   return p;
 }
 

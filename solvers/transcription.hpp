@@ -49,9 +49,15 @@
 //
 // Derivatives: exact, by forward-mode differentiation (a one-direction dual number) of a templated
 // copy of the planar Newton-Euler recursion and of J(q)^T lambda; the tracking rows use
-// rrb::jacobian. The Jacobian's structure is declared once; the Hessian is left to L-BFGS.
+// rrb::jacobian. The Jacobian's structure is declared once. The Hessian of the Lagrangian is left to
+// L-BFGS by default; with exact_hessian it is computed by forward-over-forward differentiation
+// (a two-direction hyper-dual number) of the same recursions, its lower-triangle structure declared
+// once: per torque point the (3n x 3n) Hessian of w^T tau(q, qd, qdd), w the multipliers over the
+// limits, mapped onto the point's nodes through the (linear) stencils; per tracking row and
+// continuity row the Hessians in q of f(q) and of J(q)^T lambda_b, and the q-lambda_b cross terms.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,7 +75,9 @@ enum class PathObjective {
 class Transcription {
  public:
   // intervals: N (>= 1), or 0 for one interval per problem dt. The problem must outlive this.
-  Transcription(const Problem& problem, int intervals, PathObjective objective);
+  // exact_hessian: also declare and evaluate the exact Hessian of the Lagrangian (nlp() then carries
+  // it, so Ipopt uses it instead of L-BFGS).
+  Transcription(const Problem& problem, int intervals, PathObjective objective, bool exact_hessian = false);
 
   const Problem& problem() const { return *p_; }
   PathObjective objective() const { return objective_; }
@@ -102,6 +110,10 @@ class Transcription {
   void constraints(const VectorXd& x, Ref<VectorXd> g) const;
   void jacobian_values(const VectorXd& x, Ref<VectorXd> values) const;
   const std::vector<std::pair<int, int>>& jacobian_structure() const { return structure_; }
+  // Exact Hessian of obj_factor f + lambda^T g, lower triangle (row >= column), in the order of
+  // hessian_structure(); empty structure unless constructed with exact_hessian.
+  void hessian_values(const VectorXd& x, double obj_factor, const VectorXd& lambda, Ref<VectorXd> values) const;
+  const std::vector<std::pair<int, int>>& hessian_structure() const { return hstructure_; }
 
  private:
   // A linear difference formula: sum_j w_j q_{node_j} + w_qd0 qd0.
@@ -118,6 +130,8 @@ class Transcription {
     std::vector<double> cq, cqd, cqdd;  // per col: d q / d q_col, d qd / d q_col, d qdd / d q_col
     int row = 0, jac = 0;         // first constraint row and first Jacobian value
     int u = -1;                   // sum-squares: first of its n torque variables u = tau / tau_max
+    std::vector<int> hess;        // exact Hessian: per (a, b) of its (cols x n)^2 node entries, the
+                                  // value index (lower triangle), or -1 (upper triangle)
   };
   // Velocity continuity at a breakpoint node.
   struct Continuity {
@@ -127,6 +141,8 @@ class Transcription {
     std::vector<double> c;        // per col: d (qd^- - qd^+) / d q_col
     int lambda = 0;               // first of its two variables
     int row = 0, jac = 0;
+    std::vector<int> hess_qq;     // exact Hessian: n x n node block (-1: upper triangle)
+    std::vector<int> hess_lq;     // exact Hessian: 2 x n (lambda_b, q_b) values, row-major
   };
 
   int var(int node) const { return (node - 1) * n_; }  // first variable of q_node (node >= 1)
@@ -134,8 +150,10 @@ class Transcription {
   void apply(const Stencil& s, const MatrixXd& q, Ref<VectorXd> out) const;
   // tau at point e of positions q; qd and qdd of the point in the given buffers.
   void point_torque(const TorquePoint& e, const MatrixXd& q, VectorXd& qd, VectorXd& qdd, VectorXd& tau) const;
-  // tau and its partial derivatives (n x n each) with respect to q, qd, qdd at a point.
+  // The partial derivatives of tau (n x n each) with respect to q, qd, qdd at a point (qd_, qdd_ hold
+  // the point's velocity and acceleration on return).
   void point_derivatives(const TorquePoint& e, const MatrixXd& q) const;
+  void build_hessian_structure();
   double normalised(int i, double tau) const;  // tau'_i
   double limit(int i, double tau) const;       // tau_max_i or |tau_min_i| by the sign of tau
   static std::vector<int> union_of(std::initializer_list<const Stencil*> stencils, int extra);
@@ -149,6 +167,9 @@ class Transcription {
   std::vector<Continuity> cont_;
   int nvar_ = 0, ncon_ = 0, s_ = -1;  // s_: index of s (peak objective), else -1
   std::vector<std::pair<int, int>> structure_;
+  std::vector<std::pair<int, int>> hstructure_;  // exact Hessian, lower triangle; empty: L-BFGS
+  std::vector<std::vector<int>> hess_track_;     // per node k >= 1: its n x n block (-1: upper)
+  std::vector<int> hess_u_;                      // sum-squares: per u variable, its diagonal value
 
   // Buffers (the programme is evaluated from one thread).
   mutable ChainWorkspace ws_;
@@ -156,6 +177,8 @@ class Transcription {
   mutable VectorXd qd_, qdd_, tau_;          // n
   mutable MatrixXd dq_, dqd_, dqdd_;         // n x n: d tau / d (q, qd, qdd) at a point
   mutable Matrix2Xd J_;
+  struct AdBuffers;                    // buffers of the differentiated recursions (transcription.cpp)
+  std::shared_ptr<AdBuffers> ad_;
 };
 
 // The templated Newton-Euler recursion and J^T lambda, differentiated here; exposed for tests.

@@ -131,6 +131,71 @@ TEST(InfGlobalTranscription, ConstraintJacobianAndGradientMatchCentralDifference
   RecordProperty("fd_max_relative_error", std::to_string(worst));
 }
 
+TEST(InfGlobalTranscription, ExactHessianMatchesCentralDifferencesOfTheLagrangianGradient) {
+  // The Hessian of obj_factor f + lambda^T g against central differences of its gradient
+  // obj_factor grad f + J^T lambda (the Jacobian itself is checked above), at random multipliers.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  double worst = 0.0;
+  for (const std::string name : {"paper-3r", "chain-4-gravity"}) {
+    const Problem p =
+        name == "paper-3r" ? load_catalogue_problem(name) : with_asymmetric_limits(load_catalogue_problem(name));
+    for (PathObjective obj : {PathObjective::peak, PathObjective::sum_squares}) {
+      const std::string what = name + (obj == PathObjective::peak ? " peak" : " sum-squares");
+      const Transcription tr(p, 12, obj, true);
+      const NlpProblem nlp = tr.nlp();
+      ASSERT_FALSE(nlp.hessian_structure.empty()) << what;
+      ASSERT_TRUE(nlp.hessian) << what;
+      EXPECT_TRUE(Transcription(p, 12, obj).nlp().hessian_structure.empty()) << what << ": L-BFGS by default";
+      VectorXd x = tr.pack(guess_positions(p, tr));
+      for (Eigen::Index j = 0; j < x.size(); ++j) x[j] += 1e-3 * noise(rng);
+      VectorXd lambda(nlp.m);
+      for (Eigen::Index i = 0; i < lambda.size(); ++i) lambda[i] = noise(rng);
+      const double obj_factor = 0.7;
+      const auto& hs = nlp.hessian_structure;
+      VectorXd hv(static_cast<Eigen::Index>(hs.size()));
+      nlp.hessian(x, obj_factor, lambda, hv);
+      MatrixXd H = MatrixXd::Zero(nlp.n, nlp.n);
+      std::set<std::pair<int, int>> declared;
+      for (std::size_t k = 0; k < hs.size(); ++k) {
+        EXPECT_GE(hs[k].first, hs[k].second) << what << ": upper-triangle entry";
+        EXPECT_TRUE(declared.insert(hs[k]).second) << what << ": duplicate entry";
+        H(hs[k].first, hs[k].second) = H(hs[k].second, hs[k].first) = hv[static_cast<Eigen::Index>(k)];
+      }
+      const auto& st = nlp.jacobian_structure;
+      auto grad_lagrangian = [&](const VectorXd& y) {
+        VectorXd jv(static_cast<Eigen::Index>(st.size())), gf(nlp.n);
+        nlp.jacobian(y, jv);
+        nlp.grad_f(y, gf);
+        VectorXd gl = obj_factor * gf;
+        for (std::size_t k = 0; k < st.size(); ++k)
+          gl[st[k].second] += lambda[st[k].first] * jv[static_cast<Eigen::Index>(k)];
+        return gl;
+      };
+      const double step = 1e-6;
+      double rel = 0.0, outside = 0.0;
+      for (int j = 0; j < nlp.n; ++j) {
+        VectorXd xp = x, xm = x;
+        xp[j] += step;
+        xm[j] -= step;
+        const VectorXd fd = (grad_lagrangian(xp) - grad_lagrangian(xm)) / (2 * step);
+        for (int i = 0; i < nlp.n; ++i) {
+          const std::pair<int, int> e{std::max(i, j), std::min(i, j)};
+          if (declared.count(e))
+            rel = std::max(rel, std::abs(fd[i] - H(i, j)) / std::max(1.0, std::abs(H(i, j))));
+          else
+            outside = std::max(outside, std::abs(fd[i]));
+        }
+      }
+      EXPECT_LT(rel, 1e-5) << what;
+      EXPECT_LT(outside, 1e-6) << what << ": a non-zero outside the declared structure";
+      worst = std::max(worst, rel);
+      std::cout << what << ": exact Hessian, " << hs.size() << " entries, max relative error " << rel << "\n";
+    }
+  }
+  RecordProperty("hessian_fd_max_relative_error", std::to_string(worst));
+}
+
 TEST(InfGlobalTranscription, DynamicsDerivativesMatchCentralDifferences) {
   const Problem p = load_catalogue_problem("chain-4-gravity");
   const int n = p.robot.dof();
@@ -249,6 +314,21 @@ TEST(InfGlobalPaper, DoublingTheNodesChangesThePeakLittle) {
   std::cout << "peak N = 100: " << peak_of(a) << ", N = 200: " << peak_of(b) << ", change " << change << "\n";
   RecordProperty("peak_change_100_to_200", std::to_string(change));
   EXPECT_LT(std::abs(change), kDiscretisationTolerance);
+}
+
+TEST(InfGlobalPaper, ExactHessianReachesTheSameOptimum) {
+  // hessian=exact changes the path Ipopt takes, not the programme: the same optimum to the solver's
+  // tolerance, as tightly tracked.
+  const Problem p = load_catalogue_problem("paper-3r");
+  const nlohmann::json& a = paper_default();
+  const nlohmann::json b = run(p, "ipopt-inf-global", {{"hessian", "exact"}});
+  ASSERT_EQ(a.at("status"), "ok") << a.at("message");
+  ASSERT_EQ(b.at("status"), "ok") << b.at("message");
+  std::cout << "N = 100: L-BFGS peak " << peak_of(a) << " in " << a.at("counters").at("ipopt_iterations")
+            << " iterations, exact Hessian " << peak_of(b) << " in " << b.at("counters").at("ipopt_iterations")
+            << "\n";
+  EXPECT_NEAR(peak_of(b), peak_of(a), 1e-6);
+  EXPECT_LT(b.at("summary").at("path_error_max").get<double>(), 1e-8);
 }
 
 TEST(InfGlobalPaper, InitialisationDoesNotChangeTheOptimum) {
@@ -440,7 +520,8 @@ TEST(InfGlobalMethod, RegisteredWithItsOptionsAndReportsAFailedStartAsAStatus) {
       EXPECT_EQ(m.kind, MethodKind::whole_path);
       std::set<std::string> names;
       for (const auto& o : m.options) names.insert(o.name);
-      for (const char* k : {"nodes", "objective", "init", "tol", "max_iter", "max_cpu_time", "linear_solver"})
+      for (const char* k :
+           {"nodes", "objective", "init", "tol", "max_iter", "max_cpu_time", "linear_solver", "hessian"})
         EXPECT_TRUE(names.count(k)) << k;
     }
   EXPECT_TRUE(found);
