@@ -30,3 +30,4 @@ add_test(NAME install.out_of_tree_method
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.out_of_tree_method PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 rrb_add_test(test_start test_start.cpp)
+rrb_add_test(test_lp_inf_local test_lp_inf_local.cpp)

@@ -1,0 +1,643 @@
+// lp-inf-local (the local infinity-norm LP by a warm-started dense simplex) against references that
+// share no code with it: ipopt-inf-local at a tight tolerance, and the LP solved by enumerating its
+// vertices; the warm start along a rollout (it holds, and it changes nothing); degenerate vertices
+// and ties; failures as statuses; no heap allocation in evaluate().
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+
+#include "bench/rollout.hpp"
+#include "problems/problem.hpp"
+#include "solvers/method.hpp"
+#include "solvers/stage.hpp"
+
+// Heap allocations are counted by interposing glibc's malloc family (Eigen allocates through
+// malloc, operator new does too). Not under a sanitizer, which interposes them itself.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RRB_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)
+#define RRB_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(RRB_COUNT_MALLOC) && defined(__GLIBC__)
+#define RRB_COUNT_MALLOC 1
+#endif
+#ifndef RRB_COUNT_MALLOC
+#define RRB_COUNT_MALLOC 0
+#endif
+
+#if RRB_COUNT_MALLOC
+namespace {
+std::atomic<long> g_allocations{0};
+}
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void* malloc(std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** p, std::size_t alignment, std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  *p = __libc_memalign(alignment, size);
+  return *p ? 0 : ENOMEM;
+}
+}
+#endif
+
+namespace rrb {
+namespace {
+
+MadeMethod make(const std::string& name, const Problem& p, const OptionText& opts = {}) {
+  MadeMethod m = method_registry().make(name, opts);
+  m.method->reset(p);
+  return m;
+}
+
+// ipopt-inf-local made tight enough for a 1e-9 comparison: tol 1e-12 (it keeps the LP's bounds
+// exact, bound_relax_factor = 0, without which Ipopt's peak sits up to ~1.5e-8 above the optimum at
+// any tol).
+MadeMethod make_tight_ipopt(const Problem& p) { return make("ipopt-inf-local", p, {{"tol", "1e-12"}}); }
+
+// max_i |tau'_i|, from the definition: tau_i / tau_max_i above zero, tau_i / |tau_min_i| below.
+double peak(const PlanarChain& c, const VectorXd& tau) {
+  double pk = 0;
+  for (Eigen::Index i = 0; i < tau.size(); ++i)
+    pk = std::max(pk, tau[i] >= 0 ? tau[i] / c.tau_max[i] : -tau[i] / std::abs(c.tau_min[i]));
+  return pk;
+}
+
+double sigma_ratio(const MatrixXd& A) {
+  const Eigen::JacobiSVD<MatrixXd> svd(A);
+  const VectorXd& sv = svd.singularValues();
+  return sv[sv.size() - 1] / sv[0];
+}
+
+// Seeded random states with sigma_min/sigma_max of J at least 1e-2 (well inside min_rcond = 1e-3).
+class RandomStates {
+ public:
+  RandomStates(const Problem& p, unsigned seed) : p_(p), ws_(p.robot), s_(p.robot), rng_(seed) {}
+  const StageData& next() {
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    const int n = p_.robot.dof();
+    for (;;) {
+      const VectorXd q = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng_); });
+      const VectorXd qd = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng_); });
+      evaluate_stage(p_, 0.3, 0, q, qd, ws_, s_);
+      if (sigma_ratio(s_.J) >= 1e-2) return s_;
+    }
+  }
+  std::mt19937& rng() { return rng_; }
+
+ private:
+  const Problem& p_;
+  ChainWorkspace ws_;
+  StageData s_;
+  std::mt19937 rng_;
+};
+
+struct Evaluated {
+  StepResult result;
+  VectorXd qdd, tau;
+};
+Evaluated evaluate(LocalMethod& m, const StageData& s) {
+  const auto n = s.M.rows();
+  Evaluated e{{}, VectorXd::Zero(n), VectorXd::Zero(n)};
+  e.result = m.evaluate(s, e.qdd, e.tau);
+  return e;
+}
+
+// Checks what every answer must satisfy and returns its peak |tau'|.
+double checked_peak(const Problem& p, const StageData& s, const Evaluated& e, const std::string& what) {
+  EXPECT_TRUE(e.result.ok()) << what << ": " << e.result.message;
+  EXPECT_LT((s.J * e.qdd - s.b).norm(), 1e-10 * (1 + s.b.norm())) << what;
+  EXPECT_LT((e.tau - (s.M * e.qdd + s.h)).norm(), 1e-12 * (1 + e.tau.norm())) << what;
+  return peak(p.robot, e.tau);
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
+
+// The LP min t s.t. J x = b, tau'_i(x) <= t and -tau'_i(x) <= t, by enumeration of its vertices
+// (rows built here in normalised form). With n + 1 unknowns and 2 equalities a vertex has n - 1
+// active inequalities among the 2n; the feasible set has no line (t >= |tau'_i| and M is
+// invertible), so the bounded optimum is at a vertex.
+double vertex_enumeration_reference(const Problem& p, const StageData& s, int* vertices = nullptr) {
+  const int n = p.robot.dof();
+  MatrixXd G(2 * n, n + 1);  // G x <= g
+  VectorXd g(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const double up = p.robot.tau_max[i], down = std::abs(p.robot.tau_min[i]);
+    G.row(i) << s.M.row(i) / up, -1.0;
+    g[i] = -s.h[i] / up;
+    G.row(n + i) << -s.M.row(i) / down, -1.0;
+    g[n + i] = s.h[i] / down;
+  }
+  double best = INFINITY;
+  int feasible = 0;
+  std::vector<int> pick(2 * n, 0);
+  std::fill(pick.begin(), pick.begin() + (n - 1), 1);
+  MatrixXd A(n + 1, n + 1);
+  VectorXd r(n + 1);
+  A.topLeftCorner(2, n) = s.J;
+  A.topRightCorner(2, 1).setZero();
+  r.head(2) = s.b;
+  do {
+    for (int i = 0, k = 2; i < 2 * n; ++i)
+      if (pick[i]) {
+        A.row(k) = G.row(i);
+        r[k++] = g[i];
+      }
+    const Eigen::FullPivLU<MatrixXd> lu(A);
+    if (!lu.isInvertible()) continue;
+    const VectorXd x = lu.solve(r);
+    if ((A * x - r).norm() > 1e-9 * (1 + r.norm())) continue;
+    if ((G * x - g).maxCoeff() > 1e-10 * std::max(1.0, std::abs(x[n]))) continue;
+    ++feasible;
+    best = std::min(best, x[n]);
+  } while (std::prev_permutation(pick.begin(), pick.end()));
+  if (vertices) *vertices = feasible;
+  return best;
+}
+
+long counter(const LocalMethod& m, const char* name) { return m.counters()[name].get<long>(); }
+
+const char* const kProblems[] = {"paper-3r", "chain-4-gravity", "chain-8-gravity"};
+
+TEST(LpInfLocal, SameOptimumAsIpoptOnRandomStates) {
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    MadeMethod lp = make("lp-inf-local", p), ipopt = make_tight_ipopt(p);
+    RandomStates states(p, 7);
+    double worst = 0;
+    constexpr int kStates = 40;
+    for (int trial = 0; trial < kStates; ++trial) {
+      const StageData& s = states.next();
+      const std::string what = std::string(name) + " trial " + std::to_string(trial);
+      const double t_lp = checked_peak(p, s, evaluate(*lp.method, s), what + " lp");
+      const Evaluated ei = evaluate(*ipopt.method, s);
+      ASSERT_TRUE(ei.result.ok()) << what << " ipopt: " << ei.result.message;
+      const double t_ipopt = peak(p.robot, ei.tau);
+      EXPECT_LT(rel(t_lp, t_ipopt), 1e-9) << what << ": lp " << t_lp << ", ipopt " << t_ipopt;
+      // Ipopt's interior point sits on the feasible side, so its peak is never the lower one.
+      EXPECT_LE(t_lp, t_ipopt + 1e-12 * std::max(1.0, t_ipopt)) << what;
+      worst = std::max(worst, rel(t_lp, t_ipopt));
+    }
+    std::cout << name << ": worst |t_lp - t_ipopt| / max(1, t) = " << format_number(worst) << " over " << kStates
+              << " random states (Ipopt tol = 1e-12)\n";
+    RecordProperty(std::string(name) + "_worst_lp_ipopt", format_number(worst));
+  }
+}
+
+TEST(LpInfLocal, SameOptimumAsVertexEnumeration) {
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    MadeMethod lp = make("lp-inf-local", p);
+    RandomStates states(p, 11);
+    double worst = 0;
+    const int kStates = p.robot.dof() > 4 ? 10 : 40;  // C(16, 7) = 11440 subsets a state for n = 8
+    for (int trial = 0; trial < kStates; ++trial) {
+      const StageData& s = states.next();
+      const std::string what = std::string(name) + " trial " + std::to_string(trial);
+      const double t_lp = checked_peak(p, s, evaluate(*lp.method, s), what);
+      int vertices = 0;
+      const double ref = vertex_enumeration_reference(p, s, &vertices);
+      ASSERT_GT(vertices, 0) << what;
+      EXPECT_LT(rel(t_lp, ref), 1e-9) << what << ": lp " << t_lp << ", vertices " << ref;
+      worst = std::max(worst, rel(t_lp, ref));
+    }
+    std::cout << name << ": worst |t_lp - t_enumeration| / max(1, t) = " << format_number(worst) << " over "
+              << kStates << " random states\n";
+  }
+}
+
+// An optimality certificate for any n, by LP duality: at the returned point take the n - 1 torque
+// rows that are active (the generic case; a state with more is reported and skipped), solve
+// c + [J 0]^T nu + G_active^T mu = 0 for the multipliers (full-pivot LU, here), and check mu >= 0.
+// Then -b^T nu - g_active^T mu is the dual objective of a dual feasible point, a lower bound on the
+// optimum (weak duality): equal to the peak reached, it proves that peak optimal.
+struct Certificate {
+  bool generic = false;  // exactly n - 1 active rows
+  double min_mu = 0, dual = 0;
+};
+Certificate duality_certificate(const Problem& p, const StageData& s, const VectorXd& qdd) {
+  const int n = p.robot.dof();
+  const double t = peak(p.robot, s.M * qdd + s.h);
+  MatrixXd K = MatrixXd::Zero(n + 1, n + 1);  // columns: the gradients of J's rows and the active rows
+  VectorXd gk(n - 1);
+  K.block(0, 0, n, 2) = s.J.transpose();
+  int active = 0;
+  for (int k = 0; k < 2 * n; ++k) {
+    const int i = k % n;
+    const double sign = k < n ? 1.0 : -1.0;
+    const double limit = k < n ? p.robot.tau_max[i] : std::abs(p.robot.tau_min[i]);
+    const double value = sign * (s.M.row(i).dot(qdd) + s.h[i]) / limit;  // tau'_i on that side
+    if (std::abs(value - t) > 1e-9 * std::max(1.0, t)) continue;
+    if (++active > n - 1) return {};
+    K.block(0, 1 + active, n, 1) = sign * s.M.row(i).transpose() / limit;
+    K(n, 1 + active) = -1.0;
+    gk[active - 1] = -sign * s.h[i] / limit;
+  }
+  if (active != n - 1) return {};
+  VectorXd c = VectorXd::Zero(n + 1);
+  c[n] = 1.0;
+  const Eigen::FullPivLU<MatrixXd> lu(K);
+  if (!lu.isInvertible()) return {};
+  const VectorXd y = lu.solve(-c);  // (nu, mu)
+  Certificate cert;
+  cert.generic = true;
+  cert.min_mu = y.tail(n - 1).minCoeff();
+  cert.dual = -s.b.dot(y.head(2)) - gk.dot(y.tail(n - 1));
+  return cert;
+}
+
+// A long chain (the scaling suite runs up to n = 32): chain-8-gravity's path and gravity, n equal
+// links of 0.1 m, limits falling from base to tip.
+Problem long_chain(int n) {
+  Problem p = load_catalogue_problem("chain-8-gravity");
+  p.robot.links.assign(static_cast<std::size_t>(n), Link{0.5, 0.1, 0.05, 0.5 * 0.1 * 0.1 / 12});
+  p.robot.tau_max.resize(n);
+  for (int i = 0; i < n; ++i) p.robot.tau_max[i] = 0.5 + 0.25 * (n - i);
+  p.robot.tau_min = -0.8 * p.robot.tau_max;  // asymmetric
+  p.q0 = VectorXd::Constant(n, 0.1);
+  p.qd0 = VectorXd::Zero(n);
+  return p;
+}
+
+TEST(LpInfLocal, DualityCertifiesTheOptimumUpToLongChains) {
+  std::vector<Problem> problems;
+  for (const char* name : kProblems) problems.push_back(load_catalogue_problem(name));
+  for (int n : {16, 32}) problems.push_back(long_chain(n));
+  for (const Problem& p : problems) {
+    const int n = p.robot.dof();
+    MadeMethod lp = make("lp-inf-local", p);
+    RandomStates states(p, 41);
+    double worst = 0, worst_mu = INFINITY;
+    int certified = 0;
+    constexpr int kStates = 20;
+    for (int trial = 0; trial < kStates; ++trial) {
+      const StageData& s = states.next();
+      const std::string what = "n = " + std::to_string(n) + " trial " + std::to_string(trial);
+      const Evaluated e = evaluate(*lp.method, s);
+      const double t = checked_peak(p, s, e, what);
+      const Certificate cert = duality_certificate(p, s, e.qdd);
+      if (!cert.generic) continue;
+      ++certified;
+      // The multipliers sum to 1; at n = 32 (M's condition ~1e6) rounding leaves them ~1e-10 off.
+      EXPECT_GE(cert.min_mu, -1e-9) << what;
+      worst_mu = std::min(worst_mu, cert.min_mu);
+      EXPECT_LT(rel(t, cert.dual), 1e-10) << what << ": peak " << t << ", dual " << cert.dual;
+      worst = std::max(worst, rel(t, cert.dual));
+    }
+    EXPECT_GE(certified, kStates * 3 / 4) << "n = " << n;
+    const double pivots = static_cast<double>(counter(*lp.method, "iterations")) / kStates;
+    std::cout << "n = " << n << ": " << certified << " of " << kStates << " states certified, worst |peak - dual| / max(1, t) = "
+              << format_number(worst) << ", least multiplier " << format_number(worst_mu) << ", " << pivots
+              << " pivots a solve\n";
+  }
+}
+
+TEST(LpInfLocal, NoOtherExactMethodHasALowerPeak) {
+  // The optimum is a lower bound on the peak |tau'| of every exactly tracking method at the state.
+  // The other inf-local methods solve the same LP, to their solvers' tolerances: compared above.
+  std::vector<std::string> others;
+  for (const MethodInfo& m : method_registry().list())
+    if (m.kind == MethodKind::local && m.exact_tracking && m.name.find("-inf-local") == std::string::npos)
+      others.push_back(m.name);
+  ASSERT_NE(std::find(others.begin(), others.end(), "hs-pinv"), others.end());
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    MadeMethod lp = make("lp-inf-local", p);
+    RandomStates states(p, 21);
+    int comparisons = 0;
+    double least_margin = INFINITY;
+    for (int trial = 0; trial < 20; ++trial) {
+      const StageData& s = states.next();
+      const std::string what = std::string(name) + " trial " + std::to_string(trial);
+      const double t = checked_peak(p, s, evaluate(*lp.method, s), what);
+      for (const std::string& other : others) {
+        MadeMethod m = make(other, p);  // fresh per state: a stateful method plans at its first step
+        EventLog events;
+        if (!m.method->begin_step(s, events).ok()) continue;
+        const Evaluated e = evaluate(*m.method, s);
+        if (!e.result.ok() || (s.J * e.qdd - s.b).norm() > 1e-8 * (1 + s.b.norm())) continue;
+        const double pk = peak(p.robot, e.tau);
+        EXPECT_LE(t, pk + 1e-12 * std::max(1.0, pk)) << what << " " << other;
+        least_margin = std::min(least_margin, pk - t);
+        ++comparisons;
+      }
+    }
+    EXPECT_GE(comparisons, 20) << name;
+    std::cout << name << ": " << comparisons << " comparisons with " << others.size()
+              << " methods, least peak_other - t = " << format_number(least_margin) << "\n";
+  }
+}
+
+TEST(LpInfLocal, WarmStartHoldsAlongARolloutAndChangesNothing) {
+  for (const char* name : {"paper-3r", "chain-8-gravity"}) {
+    Problem p = load_catalogue_problem(name);
+    // The local infinity-norm optimum drives chain-8-gravity into an unstable self-motion (every
+    // inf-local method's run diverges there after ~0.27 s, Ipopt's and NLopt's too): compare the
+    // part before it.
+    if (p.robot.dof() == 8) p.duration = std::min(p.duration, 0.2);
+    MadeMethod warm = make("lp-inf-local", p), cold = make("lp-inf-local", p, {{"warm_start", "false"}});
+    RolloutOptions o;
+    o.record_series = true;
+    const RunRecord rw = rollout(p, *warm.method, o), rc = rollout(p, *cold.method, o);
+    ASSERT_EQ(rw.status, Status::ok) << rw.message;
+    ASSERT_EQ(rc.status, Status::ok) << rc.message;
+    ASSERT_EQ(rw.summary.steps, rc.summary.steps);
+    const double scale = 1.0 + rc.series.tau.cwiseAbs().maxCoeff();
+    const double dtau = (rw.series.tau - rc.series.tau).cwiseAbs().maxCoeff();
+    const double dqdd = (rw.series.qdd - rc.series.qdd).cwiseAbs().maxCoeff();
+    const double dq = (rw.series.q - rc.series.q).cwiseAbs().maxCoeff();
+    EXPECT_LT(dtau, 1e-9 * scale) << name;
+    EXPECT_LT(dqdd, 1e-9 * (1.0 + rc.series.qdd.cwiseAbs().maxCoeff())) << name;
+    EXPECT_LT(dq, 1e-9) << name;
+    EXPECT_LT(std::abs(rw.summary.tau_norm_peak - rc.summary.tau_norm_peak), 1e-9) << name;
+
+    const long solves = rw.counters["solves"].get<long>(), held = rw.counters["warm_starts"].get<long>();
+    EXPECT_GE(solves, 4L * rw.summary.steps) << name;  // four stages a step (and the end node)
+    EXPECT_GE(held, solves * 95 / 100) << name << ": the warm basis held at " << held << " of " << solves << " stages";
+    EXPECT_EQ(rw.counters["cold_starts"].get<long>(), solves - held) << name;
+    EXPECT_EQ(rc.counters["warm_starts"].get<long>(), 0) << name;
+    EXPECT_EQ(rc.counters["cold_starts"].get<long>(), rc.counters["solves"].get<long>()) << name;
+    // Most warm stages need no pivot at all; a cold one needs at least n - 2 (the fixed coordinates).
+    const long warm_iterations = rw.counters["iterations"].get<long>();
+    const long cold_iterations = rc.counters["iterations"].get<long>();
+    EXPECT_LT(20 * warm_iterations, cold_iterations) << name;
+    EXPECT_GE(cold_iterations, (p.robot.dof() - 2) * solves) << name;
+    const double warm_pivots = static_cast<double>(warm_iterations) / static_cast<double>(solves);
+    const double cold_pivots = static_cast<double>(cold_iterations) / static_cast<double>(solves);
+    std::cout << name << ": warm basis held at " << held << " of " << solves << " stages, " << warm_pivots
+              << " pivots a stage warm, " << cold_pivots << " cold; warm vs cold: max |d tau| " << format_number(dtau)
+              << ", max |d q_ddot| " << format_number(dqdd) << ", max |d q| " << format_number(dq) << "\n";
+    RecordProperty(std::string(name) + "_warm_held", std::to_string(held) + "/" + std::to_string(solves));
+  }
+}
+
+TEST(LpInfLocal, WarmBasisFromAnUnrelatedStateStillGivesTheOptimum) {
+  // Unrelated random states one after the other: the warm basis is often infeasible there, and the
+  // solve falls back to a cold start; either way the answer is the cold solve's.
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    MadeMethod warm = make("lp-inf-local", p), cold = make("lp-inf-local", p, {{"warm_start", "false"}});
+    RandomStates states(p, 5);
+    constexpr int kStates = 60;
+    for (int trial = 0; trial < kStates; ++trial) {
+      const StageData& s = states.next();
+      const std::string what = std::string(name) + " trial " + std::to_string(trial);
+      const double tw = checked_peak(p, s, evaluate(*warm.method, s), what + " warm");
+      const double tc = checked_peak(p, s, evaluate(*cold.method, s), what + " cold");
+      EXPECT_LT(rel(tw, tc), 1e-12) << what;
+    }
+    const long held = counter(*warm.method, "warm_starts"), colds = counter(*warm.method, "cold_starts");
+    EXPECT_EQ(held + colds, kStates) << name;
+    EXPECT_GE(colds, 1 + kStates / 10) << name << ": expected many fallbacks between unrelated states";
+    std::cout << name << ": unrelated states: warm basis held " << held << ", fell back to cold " << colds - 1
+              << " times\n";
+  }
+}
+
+// A state made so that every joint is at the optimal peak t*: a vertex with n active rows where
+// n - 1 make a basis (primal degenerate), and every joint ties at the cold start.
+struct Degenerate {
+  StageData s;
+  VectorXd qdd;  // the unique optimum
+  double t = 0;
+};
+Degenerate all_joints_at_the_peak(const Problem& p, const StageData& base, std::mt19937& rng) {
+  const int n = p.robot.dof();
+  std::uniform_real_distribution<double> u(-1, 1);
+  Degenerate d{base, VectorXd(n), 0.5};
+  // Signs and equal multipliers mu_i = 1/n; optimality needs sum_i mu_i s_i M_i / limit_i in the row
+  // space of J, so J's first row is made that vector (scaled as the state's first row).
+  VectorXd sign(n), limit(n);
+  for (int i = 0; i < n; ++i) {
+    sign[i] = u(rng) >= 0 ? 1.0 : -1.0;
+    limit[i] = sign[i] > 0 ? p.robot.tau_max[i] : std::abs(p.robot.tau_min[i]);
+  }
+  const VectorXd v = d.s.M.transpose() * sign.cwiseQuotient(limit) / n;
+  d.s.J.row(0) = v.transpose() * (base.J.row(0).norm() / v.norm());
+  const Eigen::Vector2d w(u(rng), u(rng));
+  d.qdd = d.s.J.transpose() * w;  // the minimum-norm solution of J q_ddot = b: the cold start
+  d.s.b = d.s.J * d.qdd;
+  const VectorXd tau = d.t * sign.cwiseProduct(limit);
+  d.s.h = tau - d.s.M * d.qdd;
+  return d;
+}
+
+TEST(LpInfLocal, DegenerateVertexWithEveryJointAtThePeak) {
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    RandomStates states(p, 17);
+    double worst_t = 0, worst_qdd = 0;
+    long degenerate_pivots = 0;
+    for (int trial = 0; trial < 10; ++trial) {
+      const Degenerate d = all_joints_at_the_peak(p, states.next(), states.rng());
+      if (sigma_ratio(d.s.J) < 1e-2) continue;
+      const std::string what = std::string(name) + " trial " + std::to_string(trial);
+      for (const char* warm : {"true", "false"}) {
+        MadeMethod m = make("lp-inf-local", p, {{"warm_start", warm}});
+        const Evaluated first = evaluate(*m.method, d.s);  // cold
+        const Evaluated again = evaluate(*m.method, d.s);  // warm from that answer, when on
+        for (const Evaluated* e : {&first, &again}) {
+          const double t = checked_peak(p, d.s, *e, what);
+          EXPECT_LT(rel(t, d.t), 1e-12) << what << ": " << t << " vs " << d.t;
+          EXPECT_LT((e->qdd - d.qdd).norm(), 1e-9 * (1 + d.qdd.norm())) << what;
+          worst_t = std::max(worst_t, rel(t, d.t));
+          worst_qdd = std::max(worst_qdd, (e->qdd - d.qdd).norm() / (1 + d.qdd.norm()));
+        }
+        degenerate_pivots += counter(*m.method, "degenerate_pivots");
+        if (std::string(warm) == "true") {
+          EXPECT_EQ(counter(*m.method, "warm_starts"), 1) << what;
+        }
+      }
+      if (p.robot.dof() <= 4) {
+        EXPECT_LT(rel(vertex_enumeration_reference(p, d.s), d.t), 1e-9) << what;
+      }
+    }
+    EXPECT_GT(degenerate_pivots, 0) << name << ": the construction should force degenerate pivots";
+    std::cout << name << ": every joint at the peak: worst |t - t*| " << format_number(worst_t) << ", |q_ddot - q_ddot*| "
+              << format_number(worst_qdd) << ", " << degenerate_pivots << " degenerate pivots\n";
+  }
+}
+
+TEST(LpInfLocal, UnloadedStateWhereEveryRowTies) {
+  // h = 0 and b = 0: the optimum is q_ddot = 0, t = 0, with all 2n torque rows active (both
+  // limits of every joint tie at zero).
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    RandomStates states(p, 23);
+    StageData s = states.next();
+    s.h.setZero();
+    s.b.setZero();
+    for (const char* warm : {"true", "false"}) {
+      MadeMethod m = make("lp-inf-local", p, {{"warm_start", warm}});
+      for (int k = 0; k < 2; ++k) {
+        const Evaluated e = evaluate(*m.method, s);
+        ASSERT_TRUE(e.result.ok()) << name << ": " << e.result.message;
+        EXPECT_LT(e.qdd.norm(), 1e-12) << name;
+        EXPECT_LT(peak(p.robot, e.tau), 1e-12) << name;
+      }
+    }
+  }
+}
+
+TEST(LpInfLocal, TwoJointsTieAtTheColdStart) {
+  // h shifted so that, at the minimum-norm start, joints i and j have equal |tau'| = the peak.
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    const int n = p.robot.dof();
+    RandomStates states(p, 29);
+    for (int trial = 0; trial < 10; ++trial) {
+      StageData s = states.next();
+      const MatrixXd Jd = s.J;
+      const VectorXd q0 = Jd.completeOrthogonalDecomposition().pseudoInverse() * s.b;
+      const VectorXd tau0 = s.M * q0 + s.h;
+      VectorXd tn(n);
+      for (int i = 0; i < n; ++i) tn[i] = tau0[i] >= 0 ? tau0[i] / p.robot.tau_max[i] : tau0[i] / -p.robot.tau_min[i];
+      Eigen::Index top = 0;
+      tn.cwiseAbs().maxCoeff(&top);
+      const int other = static_cast<int>((top + 1 + trial % (n - 1)) % n);
+      // Put joint `other` at -|tau'_top| (the opposite side: both of its rows are candidates).
+      const double target = -std::abs(tn[top]) * std::abs(p.robot.tau_min[other]);
+      s.h[other] += target - tau0[other];
+      const std::string what = std::string(name) + " trial " + std::to_string(trial);
+      MadeMethod m = make("lp-inf-local", p);
+      const double t = checked_peak(p, s, evaluate(*m.method, s), what);
+      if (n <= 4) {
+        const double ref = vertex_enumeration_reference(p, s);
+        EXPECT_LT(rel(t, ref), 1e-9) << what << ": lp " << t << ", vertices " << ref;
+      }
+      MadeMethod ipopt = make_tight_ipopt(p);
+      const Evaluated ei = evaluate(*ipopt.method, s);
+      ASSERT_TRUE(ei.result.ok()) << ei.result.message;
+      EXPECT_LT(rel(t, peak(p.robot, ei.tau)), 1e-9) << what;
+    }
+  }
+}
+
+TEST(LpInfLocal, SingularJacobianIsAStatus) {
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    const int n = p.robot.dof();
+    ChainWorkspace ws(p.robot);
+    StageData s(p.robot);
+    evaluate_stage(p, 0.3, 0, VectorXd::Zero(n), VectorXd::Constant(n, 0.2), ws, s);  // the straight arm
+    MadeMethod m = make("lp-inf-local", p);
+    Evaluated e;
+    EXPECT_NO_THROW(e = evaluate(*m.method, s));
+    EXPECT_EQ(e.result.status, Status::singular) << name << ": " << e.result.message;
+    EXPECT_NE(e.result.message.find("singular"), std::string::npos) << e.result.message;
+  }
+}
+
+TEST(LpInfLocal, MinRcondIsTheThresholdOnSigmaMinOverSigmaMax) {
+  // Nearly straight: sigma_min / sigma_max of J between 1e-3 and 1e-1.
+  const Problem p = load_catalogue_problem("paper-3r");
+  ChainWorkspace ws(p.robot);
+  StageData s(p.robot);
+  evaluate_stage(p, 0.3, 0, Eigen::Vector3d(0.3, 0.05, 0.05), Eigen::Vector3d(0.1, 0.1, 0.1), ws, s);
+  const double r = sigma_ratio(s.J);
+  ASSERT_GT(r, 1e-3);
+  ASSERT_LT(r, 1e-1);
+  MadeMethod below = make("lp-inf-local", p, {{"min_rcond", format_number(r * 0.9)}});
+  MadeMethod above = make("lp-inf-local", p, {{"min_rcond", format_number(r * 1.1)}});
+  const Evaluated ok = evaluate(*below.method, s), bad = evaluate(*above.method, s);
+  EXPECT_TRUE(ok.result.ok()) << ok.result.message;
+  EXPECT_EQ(bad.result.status, Status::singular) << bad.result.message;
+  // The same threshold as ipopt-inf-local's.
+  MadeMethod ipopt = make("ipopt-inf-local", p, {{"min_rcond", format_number(r * 1.1)}});
+  EXPECT_EQ(evaluate(*ipopt.method, s).result.status, Status::singular);
+}
+
+TEST(LpInfLocal, IterationCapIsNotConverged) {
+  const Problem p = load_catalogue_problem("chain-8-gravity");
+  RandomStates states(p, 3);
+  const StageData& s = states.next();
+  MadeMethod m = make("lp-inf-local", p, {{"max_iterations", "1"}});  // a cold start needs n - 2 = 6
+  Evaluated e;
+  EXPECT_NO_THROW(e = evaluate(*m.method, s));
+  EXPECT_EQ(e.result.status, Status::not_converged) << e.result.message;
+  EXPECT_NE(e.result.message.find("max_iterations"), std::string::npos) << e.result.message;
+  MadeMethod ok = make("lp-inf-local", p);
+  EXPECT_TRUE(evaluate(*ok.method, s).result.ok());
+}
+
+TEST(LpInfLocal, OptionsAreValidated) {
+  for (const OptionText& bad : std::vector<OptionText>{{{"tol", "0"}},
+                                                       {{"tol", "-1"}},
+                                                       {{"max_iterations", "0"}},
+                                                       {{"min_rcond", "1"}},
+                                                       {{"warm_start", "maybe"}},
+                                                       {{"no_such", "1"}}})
+    EXPECT_THROW(method_registry().make("lp-inf-local", bad), OptionError) << bad.begin()->first;
+  const MadeMethod m = method_registry().make("lp-inf-local", {});
+  EXPECT_EQ(m.options["tol"].get<double>(), 1e-10);
+  EXPECT_EQ(m.options["max_iterations"].get<int>(), 100);
+  EXPECT_EQ(m.options["warm_start"].get<bool>(), true);
+  EXPECT_EQ(m.options["min_rcond"].get<double>(), 1e-3);
+}
+
+TEST(LpInfLocal, EvaluateDoesNotAllocate) {
+#if !RRB_COUNT_MALLOC
+  GTEST_SKIP() << "allocation counting needs glibc without a sanitizer";
+#else
+  for (const char* name : kProblems) {
+    const Problem p = load_catalogue_problem(name);
+    const int n = p.robot.dof();
+    for (const char* warm : {"true", "false"}) {
+      MadeMethod m = make("lp-inf-local", p, {{"warm_start", warm}});
+      // States along a short path-like sequence and unrelated ones (cold fallbacks), made first.
+      std::vector<StageData> seq;
+      RandomStates states(p, 31);
+      ChainWorkspace ws(p.robot);
+      StageData s(p.robot);
+      VectorXd q = states.next().q, qd = VectorXd::Constant(n, 0.1);
+      for (int k = 0; k < 20; ++k) {
+        q += VectorXd::Constant(n, 1e-3);
+        evaluate_stage(p, 0.3, 0, q, qd, ws, s);
+        seq.push_back(s);
+      }
+      for (int k = 0; k < 10; ++k) seq.push_back(states.next());
+      VectorXd qdd(n), tau(n);
+      ASSERT_TRUE(m.method->evaluate(seq[0], qdd, tau).ok());  // warm
+      const long before = g_allocations.load();
+      int ok = 0;
+      for (const StageData& st : seq) ok += m.method->evaluate(st, qdd, tau).ok() ? 1 : 0;
+      const long allocations = g_allocations.load() - before;
+      EXPECT_EQ(ok, static_cast<int>(seq.size())) << name;
+      EXPECT_EQ(allocations, 0) << name << " warm_start=" << warm;
+    }
+  }
+#endif
+}
+
+}  // namespace
+}  // namespace rrb
