@@ -98,6 +98,7 @@ std::vector<double> rollout_nodes(const Problem& p) {
     if (b > kMerge * dt && b < T - kMerge * dt) breaks.push_back(b);
   std::vector<double> nodes;
   const auto steps = static_cast<long>(std::ceil(T / dt - kMerge));
+  nodes.reserve(static_cast<std::size_t>(steps) + breaks.size() + 1);  // one allocation, whatever the length
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const bool near_break = std::any_of(breaks.begin(), breaks.end(),

@@ -1,6 +1,6 @@
 # Robot models, paths and problem files.
 find_package(OpenSSL REQUIRED)
-add_library(rrb_problems planar_chain.cpp path.cpp load.cpp json_input.cpp problem.cpp)
+add_library(rrb_problems planar_chain.cpp path.cpp load.cpp json_input.cpp problem.cpp generate.cpp)
 target_include_directories(rrb_problems PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rrbench>)
 target_link_libraries(rrb_problems PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -13,7 +13,7 @@ double load_deviation(const Eigen::Ref<const Eigen::VectorXd>& tau_norm) {
   // overflowing the squares.
   const double peak = tau_norm.cwiseAbs().maxCoeff();
   if (!(peak > 0.0)) return 0.0;
-  const Eigen::ArrayXd a = tau_norm.cwiseAbs().array() / peak;
+  const auto a = tau_norm.cwiseAbs().array() / peak;  // an expression, not a temporary: no allocation
   return std::sqrt((a - a.mean()).square().sum() / a.square().sum());
 }
 

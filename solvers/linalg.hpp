@@ -2,6 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <Eigen/QR>
 
 namespace rrb {
 
@@ -26,6 +28,45 @@ class TaskLQ {
  private:
   Eigen::VectorXd q1_, q2_;
   double l11_ = 0.0, l21_ = 0.0, l22_ = 0.0;
+};
+
+// x <- H_k x for the k-th Householder reflector of an Eigen QR (HouseholderQR, ColPivHouseholderQR):
+// H_k = I - tau_k v v^T, v = [1; the part of column k of matrixQR() below the diagonal]. Q is
+// H_0 H_1 ... and Q^T the reverse product. Written out because Eigen 3.4's applyOnTheLeft on a
+// vector allocates a temporary per reflector; this touches only x.
+template <class QR>
+void apply_reflector(const QR& qr, Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x) {
+  const auto& packed = qr.matrixQR();
+  const Eigen::Index below = packed.rows() - k - 1;
+  const auto essential = packed.col(k).tail(below);
+  const double tau = qr.hCoeffs()[k];
+  const double dot = x[k] + essential.dot(x.tail(below));
+  x[k] -= tau * dot;
+  x.tail(below) -= (tau * dot) * essential;
+}
+
+// Least-squares solution x (cols) of A x ~= b from the column-pivoted QR of A, which must have
+// full column rank (qr.rank() == cols): what qr.solve(b) gives, without its temporaries. `work`
+// (rows) is overwritten.
+void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr,
+                      const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> work,
+                      Eigen::Ref<Eigen::VectorXd> x);
+
+// Reciprocal condition estimate 1 / (|A|_1 |A^-1|_1) of a square A from its PartialPivLU: the
+// algorithm of Eigen's PartialPivLU::rcond() (Hager and Higham, at most 10 solves; Eigen 3.4,
+// ConditionEstimator.h) step for step, on buffers sized once, since Eigen's allocates about ten
+// temporaries a call. |A|_1 is passed in (Eigen takes it from the matrix it factorised).
+class LuRcond {
+ public:
+  explicit LuRcond(int n = 0) { resize(n); }
+  void resize(int n);
+  double estimate(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, double a_norm1);
+
+ private:
+  void solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu);             // v <- A^-1 v
+  void solve_transposed(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu);  // v <- A^-T v
+  double inverse_norm1(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu);   // estimate of |A^-1|_1
+  Eigen::VectorXd v_, w_, sign_, old_sign_;
 };
 
 }  // namespace rrb

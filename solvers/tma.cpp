@@ -92,6 +92,7 @@ class Tma final : public LocalMethod {
     A7_.resize(n, n);
     rhs7_.resize(n);
     lu_ = Eigen::PartialPivLU<MatrixXd>(n);
+    lu_rcond_.resize(n);
     A15_.resize(n + 2, 2 * n - 1);
     rhs15_.resize(n + 2);
     z_.resize(2 * n - 1);
@@ -336,7 +337,7 @@ class Tma final : public LocalMethod {
       rhs7_[i] /= norm;
     }
     lu_.compute(A7_);
-    return lu_.rcond();
+    return lu_rcond_.estimate(lu_, A7_.cwiseAbs().colwise().sum().maxCoeff());  // lu_.rcond(), allocation-free
   }
 
   // [J; L M] q_ddot = [b; -L h] (eq. 7 with alpha = 0, B = I), rows scaled to unit norm.
@@ -366,6 +367,7 @@ class Tma final : public LocalMethod {
   MatrixXd L_, A7_, A15_;
   VectorXd rhs7_, rhs15_, z_, qdd_, tau_, tn_, best_tau_, best_qdd_;
   Eigen::PartialPivLU<MatrixXd> lu_;
+  LuRcond lu_rcond_;
   Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod_;
   TaskLQ lq_;
   int modifications_ = 0, loop_iterations_ = 0, accepted_unconverged_ = 0;

@@ -39,8 +39,9 @@ class WeightedPinv final : public LocalMethod {
     qdd_.resize(n);
     tau_.resize(n);
     lq_.resize(n);
-    cod_ = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(n + 1, n);
-    cod_.setThreshold(options_.min_rcond);
+    qr_ = Eigen::ColPivHouseholderQR<MatrixXd>(n + 1, n);
+    qr_.setThreshold(options_.min_rcond);
+    work_.resize(n + 1);
     sign_changes_ = 0;
   }
 
@@ -91,11 +92,13 @@ class WeightedPinv final : public LocalMethod {
     A_.bottomRows(n - 1).noalias() = L_ * s.M;
     rhs_.head(2) = options_.w * s.b;
     rhs_.tail(n - 1).noalias() = -L_ * s.h;
-    cod_.compute(A_);
-    if (cod_.rank() < n)
+    // Full column rank is required, so the least-squares solution is that of the column-pivoted QR
+    // (a complete orthogonal decomposition adds nothing at full rank).
+    qr_.compute(A_);
+    if (qr_.rank() < n)
       return StepResult::failure(Status::singular, "the stacked system [w J; L M] has rank " +
-                                                       std::to_string(cod_.rank()) + " < n");
-    qdd = cod_.solve(rhs_);
+                                                       std::to_string(qr_.rank()) + " < n");
+    qr_least_squares(qr_, rhs_, work_, qdd);
     tau.noalias() = s.M * qdd;
     tau += s.h;
     return {};
@@ -105,9 +108,9 @@ class WeightedPinv final : public LocalMethod {
   const PlanarChain* chain_ = nullptr;
   VectorXd sign_;
   MatrixXd A_, L_;
-  VectorXd rhs_, qdd_, tau_;
+  VectorXd rhs_, qdd_, tau_, work_;
   TaskLQ lq_;
-  Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod_;
+  Eigen::ColPivHouseholderQR<MatrixXd> qr_;
   int sign_changes_ = 0;
 };
 

@@ -3,25 +3,6 @@
 #include <cmath>
 
 namespace rrb {
-namespace {
-
-// x <- H_k x for the k-th Householder reflector of an Eigen QR (HouseholderQR, ColPivHouseholderQR):
-// H_k = I - tau_k v v^T, v = [1; the part of column k of matrixQR() below the diagonal]. Q is
-// H_0 H_1 ... and Q^T the reverse product. Written out because Eigen 3.4's applyOnTheLeft on a
-// vector allocates a temporary per reflector; this touches only x.
-template <class QR>
-void apply_reflector(const QR& qr, Eigen::Index k, Ref<VectorXd> x) {
-  const auto& packed = qr.matrixQR();
-  const Eigen::Index below = packed.rows() - k - 1;
-  const auto essential = packed.col(k).tail(below);
-  const double tau = qr.hCoeffs()[k];
-  const double dot = x[k] + essential.dot(x.tail(below));
-  x[k] -= tau * dot;
-  x.tail(below) -= (tau * dot) * essential;
-}
-
-}  // namespace
-
 void WeightedTorqueSolver::resize(int n) {
   d_ = n > 2 ? n - 2 : 0;
   lq_.resize(n);
