@@ -16,14 +16,22 @@ build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The default suite: the paper's problem with every registered method.
-run: build
-	$(BUILD)/bench/rrbench run -p paper-3r --out results/latest.json
+RRBENCH = $(BUILD)/bench/rrbench
 
-# Regenerates what results/ holds from the code as it is.
+# The default suite (bench/suites/paper.json): every registered method on the paper's problem, with
+# the paper's sweeps. Prints the table; the results JSON goes to results/latest.json.
+run: build
+	$(RRBENCH) suite paper --rerun --out results/latest.json
+
+# Regenerates what results/ holds from the code as it is: the paper and baselines suites, their
+# report (results/report/index.md and plots), the paper note, and the README's headline table.
 results: build
-	$(BUILD)/bench/rrbench run -p paper-3r --out results/latest.json
-	$(BUILD)/bench/rrbench paper-note --out results/paper-3r.md
+	$(RRBENCH) suite paper --rerun --out results/paper.json > results/paper-table.md
+	$(RRBENCH) suite baselines --rerun --out results/baselines.json > /dev/null
+	rm -rf results/report
+	$(RRBENCH) report results/paper.json results/baselines.json --out results/report
+	$(RRBENCH) paper-note --out results/paper-3r.md
+	bash scripts/readme-table.sh results/paper-table.md README.md
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
@@ -48,7 +56,17 @@ fuzz: deps
 	cmake --build build-fuzz -j $(JOBS) --target fuzz_problem
 	mkdir -p build-fuzz/corpus
 	cp problems/catalogue/*.json tests/bad_inputs/*.json build-fuzz/corpus/
+	for f in bench/suites/*.json tests/bad_suites/*.json; do cp $$f build-fuzz/corpus/suite-$$(basename $$f); done
 	cd build-fuzz && ./fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus
+
+# Google Benchmark micro-benchmarks: the model's pieces, the floor and one step of every local method
+# on generated chains, then each method's ratio to the floor and the fitted exponents in n.
+# Extra flags for the benchmark go in MICRO_ARGS (e.g. MICRO_ARGS=--benchmark_filter=step/).
+.PHONY: bench-micro
+bench-micro: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS) --target rrb_micro
+	$(BUILD)/bench/micro/rrb_micro $(MICRO_ARGS)
 
 clean:
 	rm -rf $(BUILD) build-asan build-fuzz

@@ -6,12 +6,18 @@
 #include <atomic>
 #include <csignal>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <iostream>
+#include <unistd.h>
 
 #include "bench/paper_note.hpp"
 #include "bench/results.hpp"
 #include "bench/runner.hpp"
+#include "bench/report.hpp"
 #include "bench/start_optimiser.hpp"
+#include "bench/suite_run.hpp"
+#include "problems/generate.hpp"
 #include "problems/json_input.hpp"
 #include "solvers/method.hpp"
 
@@ -36,6 +42,8 @@ int cmd_list() {
     }
     std::cout << line << "\n";
   }
+  std::cout << "\nSuites (" << suite_dir() << "):\n";
+  for (const auto& name : suite_names()) std::cout << "  " << name << "\n";
   std::cout << "\nMethods:\n";
   for (const auto& m : method_registry().list()) {
     std::cout << "  " << m.name << (m.kind == MethodKind::whole_path ? "  [whole path]" : "")
@@ -125,6 +133,77 @@ int cmd_run(const RunArgs& a) {
   return 0;
 }
 
+struct SuiteArgs {
+  std::string suite, out, shard = "1/1";
+  int jobs = 1;
+  bool rerun = false, dry_run = false;
+};
+
+int cmd_suite(const SuiteArgs& a) {
+  const Suite suite = load_suite(a.suite);  // every problem and method checked before anything runs
+  SuiteRunOptions o;
+  o.out = a.out;
+  o.jobs = a.jobs;
+  o.rerun = a.rerun;
+  o.shard = parse_shard(a.shard);
+  o.progress_bar = isatty(STDERR_FILENO) == 1;
+  o.stop = &g_interrupted;
+  if (a.dry_run) {
+    const SuitePlan plan = plan_suite(suite, o);
+    std::cout << "suite " << suite.name << ": " << suite.cells.size() << " cells, shard " << a.shard << ": "
+              << plan.to_run.size() << " to run, " << plan.done.size() << " already in "
+              << (a.out.empty() ? "(no --out)" : a.out) << "\n";
+    std::set<const SuiteCell*> done(plan.done.begin(), plan.done.end());
+    for (const SuiteCell& c : suite.cells) {
+      if (!in_shard(c, o.shard)) continue;
+      std::cout << (done.count(&c) ? "  done  " : "  run   ") << "#" << c.index << "  " << c.key.substr(0, 12) << "  "
+                << suite.problems[c.problem].name << "  " << c.spec.label << "  (repeat " << c.repeat
+                << (c.series ? ", series" : "") << (c.time_limit_s > 0 ? ", limit " + format_number(c.time_limit_s) + " s" : "")
+                << ")\n";
+    }
+    return 0;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const SuiteOutcome out = run_suite(suite, o);
+  // The table of this shard's cells (the file may hold others).
+  std::set<std::string> mine;
+  for (const SuiteCell& c : suite.cells)
+    if (in_shard(c, o.shard)) mine.insert(c.key);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : out.document["runs"])
+    if (mine.count(r["cell"]["key"].get<std::string>())) rows.push_back(r);
+  std::cout << markdown_table(rows);
+  std::cerr << "suite " << suite.name << ": " << out.ran << " cells run (" << out.failed << " not ok), " << out.reused
+            << " reused" << (a.out.empty() ? "" : "; results in " + a.out) << "\n";
+  if (out.interrupted) {
+    std::cerr << "interrupted: the cells in flight are not recorded; the same command resumes\n";
+    return 130;
+  }
+  return 0;
+}
+
+// Several results files for one report: joined as by `merge`; a cell measured twice (a suite with
+// series and one without, say) is shown once, the run with series preferred.
+nlohmann::json results_for_report(const std::vector<std::string>& files) {
+  nlohmann::json doc = merge_results(files);
+  nlohmann::json runs = nlohmann::json::array();
+  std::map<std::string, std::size_t> seen;
+  for (auto& r : doc["runs"]) {
+    const std::string id = r.value("problem_sha256", "") + "|" + r.value("solver", "") + "|" +
+                           r.value("options", nlohmann::json::object()).dump();
+    auto it = seen.find(id);
+    if (it == seen.end()) {
+      seen.emplace(id, runs.size());
+      runs.push_back(std::move(r));
+    } else if (!runs[it->second].contains("series") && r.contains("series")) {
+      runs[it->second] = std::move(r);
+    }
+  }
+  doc["runs"] = std::move(runs);
+  return doc;
+}
+
 }  // namespace
 
 int rrb::rrbench_main(int argc, char** argv) {
@@ -158,6 +237,36 @@ int rrb::rrbench_main(int argc, char** argv) {
   auto* note = app.add_subcommand("paper-note", "Write the paper comparison note (results/paper-3r.md)");
   note->add_option("--out", note_out, "Markdown file to write (atomically); stdout when absent");
 
+  SuiteArgs sa;
+  auto* suite = app.add_subcommand("suite", "Run a benchmark suite (bench/suites/NAME.json or a file), resuming from --out");
+  suite->add_option("suite", sa.suite, "Suite name (rrbench list) or suite file")->required();
+  suite->add_option("-j,--jobs", sa.jobs, "Cells at once, each in its own process (timings then not comparable)")
+      ->check(CLI::Range(1, 256));
+  suite->add_option("--out", sa.out, "Results JSON, rewritten atomically after every cell; cells already in it are not run again");
+  suite->add_flag("--rerun", sa.rerun, "Run cells again even when --out has them");
+  suite->add_option("--shard", sa.shard, "Run slice I of N (cells whose index mod N is I-1), e.g. for a Slurm array");
+  suite->add_flag("--dry-run", sa.dry_run, "List the cells that would run, and those already done");
+
+  std::vector<std::string> merge_in;
+  std::string merge_out;
+  auto* merge = app.add_subcommand("merge", "Join results files (shards of a suite) into one; refuses mixed program versions");
+  merge->add_option("files", merge_in, "Results files")->required();
+  merge->add_option("-o,--out", merge_out, "Merged results file (written atomically)")->required();
+
+  std::vector<std::string> report_in;
+  std::string report_out;
+  auto* report = app.add_subcommand("report", "Write DIR/index.md with tables and gnuplot plots (SVG and PNG) of results");
+  report->add_option("results", report_in, "Results files (joined as by merge)")->required();
+  report->add_option("--out", report_out, "Report folder (created if missing)")->required();
+
+  int gen_n = 0;
+  std::string gen_out;
+  auto* gen = app.add_subcommand("gen", "Generate a problem file");
+  auto* gen_chain = gen->add_subcommand("chain", "An n-link planar chain with gravity, a reachable path and a consistent start");
+  gen->require_subcommand(1);
+  gen_chain->add_option("--n", gen_n, "Number of links")->required()->check(CLI::Range(kGeneratedChainMinLinks, kGeneratedChainMaxLinks));
+  gen_chain->add_option("--out", gen_out, "Problem file to write (atomically); stdout when absent");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -167,6 +276,29 @@ int rrb::rrbench_main(int argc, char** argv) {
   try {
     if (list->parsed()) return cmd_list();
     if (run->parsed()) return cmd_run(ra);
+    if (suite->parsed()) return cmd_suite(sa);
+    if (merge->parsed()) {
+      const nlohmann::json doc = merge_results(merge_in);
+      write_file_atomically(merge_out, doc.dump(1) + "\n");
+      std::cerr << "merged " << doc["runs"].size() << " runs from " << merge_in.size() << " files into " << merge_out
+                << " (" << doc["duplicates_dropped"].get<std::size_t>() << " duplicate cells dropped)\n";
+      return 0;
+    }
+    if (report->parsed()) {
+      const nlohmann::json doc = results_for_report(report_in);
+      std::string name;
+      for (const auto& f : report_in) name += (name.empty() ? "" : ", ") + std::filesystem::path(f).filename().string();
+      std::filesystem::create_directories(report_out);
+      write_report(doc, name, report_out);
+      std::cerr << "wrote " << (std::filesystem::path(report_out) / "index.md").string() << "\n";
+      return 0;
+    }
+    if (gen_chain->parsed()) {
+      const std::string text = generate_chain_json(gen_n).dump(2) + "\n";
+      if (gen_out.empty()) std::cout << text;
+      else write_file_atomically(gen_out, text);
+      return 0;
+    }
     if (note->parsed()) {
       const std::string text = paper_note();
       if (note_out.empty()) std::cout << text;

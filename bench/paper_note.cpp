@@ -1,5 +1,7 @@
 #include "bench/paper_note.hpp"
 
+#include "bench/paper_values.hpp"
+
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <sstream>
@@ -132,21 +134,19 @@ std::string paper_note() {
   o << "## Table 2: band half-width r against loop steps and beta at the start point\n\n"
     << "| r | loop steps (suite) | beta after (suite) | loop steps (paper) | beta (paper) |\n"
     << "|---:|---:|---:|---:|---:|\n";
-  const double paper_steps[] = {28, 24, 21, 17, 13, 9};
-  const double paper_beta[] = {0.1646, 0.1965, 0.2234, 0.2624, 0.3040, 0.3476};
-  const char* rs[] = {"0.15", "0.2", "0.25", "0.3", "0.35", "0.4"};
-  for (int i = 0; i < 6; ++i) {
-    const RunRecord r = run(paper, "tma", {{"r", rs[i]}});
+  for (const paper::Start& row : paper::kTable2) {
+    const std::string r_text = format_number(row.r);
+    const RunRecord r = run(paper, "tma", {{"r", r_text}});
     const Event* first = nullptr;
     for (const Event& e : r.events)
       if (e.type == "modification") {
         first = &e;
         break;
       }
-    o << "| " << rs[i] << " | "
+    o << "| " << r_text << " | "
       << (first ? std::to_string(first->data["iterations"].get<int>()) + (first->data["converged"].get<bool>() ? "" : " (not converged)") : "-")
-      << " | " << (first ? f(first->data["beta_after"].get<double>()) : "-") << " | " << paper_steps[i] << " | "
-      << f(paper_beta[i], 4) << " |\n";
+      << " | " << (first ? f(first->data["beta_after"].get<double>()) : "-") << " | " << row.steps << " | "
+      << f(row.beta, 4) << " |\n";
   }
 
   // Figs. 11-12: weighted-pinv, the weight against path error and beta.

@@ -1,5 +1,7 @@
 #include "bench/results.hpp"
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <chrono>
 #include <cstdio>
@@ -23,6 +25,12 @@ std::string cpu_model() {
       if (c != std::string::npos) return line.substr(line.find_first_not_of(' ', c + 1));
     }
   return "unknown";
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
 }
 
 std::string utc_now() {
@@ -61,6 +69,7 @@ nlohmann::json provenance() {
           {"cxx_flags", RRB_CXX_FLAGS},
           {"build_type", RRB_BUILD_TYPE},
           {"cpu_model", cpu_model()},
+          {"host", host_name()},
           {"libraries",
            {{"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                           "." + std::to_string(EIGEN_MINOR_VERSION)},
@@ -155,12 +164,15 @@ std::string markdown_table(const nlohmann::json& runs) {
        "| us/step median | us/step p95 | run (s) |\n"
     << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : runs) {
-    const auto& s = r.at("summary");
     const bool whole = r.value("kind", "local") == "whole_path";
     o << "| " << r.at("problem").get<std::string>() << " | " << r.value("label", r.at("solver").get<std::string>())
-      << (whole ? " (whole path)" : "") << " | "
-      << r.at("status").get<std::string>() << " | " << cell(s.at("eps_mean")) << " | "
-      << cell(s.at("beta_mean")) << " | " << cell(s.at("tau_norm_peak")) << " | "
+      << (whole ? " (whole path)" : "") << " | " << r.at("status").get<std::string>() << " | ";
+    if (!r.contains("summary")) {  // a suite cell that crashed or was killed measured nothing
+      o << "- | - | - | - | - | - | - | - |\n";
+      continue;
+    }
+    const auto& s = r.at("summary");
+    o << cell(s.at("eps_mean")) << " | " << cell(s.at("beta_mean")) << " | " << cell(s.at("tau_norm_peak")) << " | "
       << s.at("limit_violations").get<int>() << " | " << cell(s.at("path_error_max"), 3) << " | "
       << cell(s.at("time_per_step_us").at("median"), 3) << " | " << cell(s.at("time_per_step_us").at("p95"), 3)
       << " | " << cell(s.at("time_total_s"), 3) << " |\n";

@@ -18,6 +18,7 @@ foreach(dir problems solvers bench)
   install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rrbench/${dir})
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/catalogue/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rrbench/catalogue)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/bench/suites/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rrbench/suites)
 
 set(RRB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rrbench)
 install(EXPORT rrbenchTargets NAMESPACE rrbench:: DESTINATION ${RRB_CMAKE_DIR})

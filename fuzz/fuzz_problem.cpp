@@ -1,10 +1,11 @@
-// libFuzzer target for the problem loader and the method-spec parser. Bad input must end as an
+// libFuzzer target for the problem loader, the suite loader and the method-spec parser. Bad input must end as an
 // InputError or OptionError (or std::out_of_range for an unknown method name); anything else
 // escaping, a crash, or a sanitizer report is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
+#include "bench/suite.hpp"
 #include "problems/json_input.hpp"
 #include "problems/problem.hpp"
 #include "solvers/method.hpp"
@@ -16,6 +17,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!j.is_discarded()) {
     try {
       rrb::parse_problem(j, "fuzz.json");
+    } catch (const rrb::InputError&) {
+    }
+    // As a suite file (its problems by catalogue name, generated, or files relative to the cwd).
+    try {
+      rrb::parse_suite(j, "fuzz-suite.json", "");
     } catch (const rrb::InputError&) {
     }
   }

@@ -16,6 +16,7 @@ packages=(
   libmujoco-dev            # independent dynamics reference for the model tests
   libqhull-dev             # headers that the mujoco CMake target names
   gnuplot-nox              # plots in reports
+  libpng-dev               # the report test decodes the PNGs
   clang libclang-rt-14-dev # libFuzzer and the sanitizer runtimes (make fuzz)
 )
 

@@ -24,10 +24,16 @@ rrb_add_test(test_tma test_tma.cpp)
 rrb_add_test(test_bad_input test_bad_input.cpp)
 rrb_add_test(test_nk_inv_inertia test_nk_inv_inertia.cpp)
 rrb_add_test(test_inf_local test_inf_local.cpp)
+rrb_add_test(test_lp_inf_local test_lp_inf_local.cpp)
 rrb_add_test(test_inf_global test_inf_global.cpp)
 # The installed tree and an out-of-tree method (examples/custom-method).
 add_test(NAME install.out_of_tree_method
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.out_of_tree_method PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 rrb_add_test(test_start test_start.cpp)
-rrb_add_test(test_lp_inf_local test_lp_inf_local.cpp)
+rrb_add_test(test_generate test_generate.cpp)
+rrb_add_test(test_allocations test_allocations.cpp)
+rrb_add_test(test_suite test_suite.cpp)
+rrb_add_test(test_report test_report.cpp)
+find_package(PNG REQUIRED)  # the report test decodes the PNGs it checks
+target_link_libraries(test_report PRIVATE PNG::PNG)

@@ -65,4 +65,108 @@ TEST(BadInput, MalformedMethodOptionsAreRefused) {
   }
 }
 
+// The corpus of malformed suite files in tests/bad_suites/ (expected.json: the pointer, or the
+// file and pointer when the fault is in a problem file the suite names): `rrbench suite` exits 2
+// with one line, and neither creates nor changes the results file.
+TEST(BadInput, EverySuiteFileInTheCorpusIsRefusedWithItsField) {
+  const fs::path corpus = fs::path(RRB_SOURCE_DIR) / "tests" / "bad_suites";
+  std::ifstream in(corpus / "expected.json");
+  const auto expected = nlohmann::json::parse(in);
+  const fs::path out = fs::temp_directory_path() / "rrb_bad_suite_results.json";
+  const std::string untouched = "{\"runs\": []}\n";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(corpus)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "expected.json") continue;
+    ASSERT_TRUE(expected.contains(name)) << name << " has no expected field in expected.json";
+    ++files;
+    const auto& e = expected[name];
+    const fs::path file = e.is_object() ? corpus / e["file"].get<std::string>() : entry.path();
+    const std::string pointer = e.is_object() ? e["pointer"].get<std::string>() : e.get<std::string>();
+    for (bool existing : {false, true}) {
+      fs::remove(out);
+      if (existing) std::ofstream(out) << untouched;
+      const Output o = rrbench("suite " + entry.path().string() + " --out " + out.string());
+      EXPECT_EQ(o.status, 2) << name << ": " << o.text;
+      const std::string where = file.string() + ": " + (pointer.empty() ? "(document)" : pointer) + ": expected ";
+      EXPECT_NE(o.text.find(where), std::string::npos) << name << ": " << o.text;
+      EXPECT_NE(o.text.find(", found "), std::string::npos) << name << ": " << o.text;
+      EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << name << ": one line\n" << o.text;
+      if (existing) {
+        std::ifstream back(out);
+        std::stringstream s;
+        s << back.rdbuf();
+        EXPECT_EQ(s.str(), untouched) << name;
+      } else {
+        EXPECT_FALSE(fs::exists(out)) << name;
+      }
+    }
+  }
+  EXPECT_EQ(files, static_cast<int>(expected.size()));
+  RecordProperty("files", files);
+}
+
+TEST(BadInput, MalformedSuiteArgumentsAreRefused) {
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"suite no-such-suite", "a suite name (one of"},
+           {"suite paper --shard 0/4", "--shard: expected I/N"},
+           {"suite paper --shard 5/4", "--shard: expected I/N"},
+           {"suite paper --shard x", "--shard: expected I/N"},
+           {"merge no-such.json -o x.json", "no-such.json"},
+           {"suite paper --out /no/such/folder/r.json", "no folder /no/such/folder"}}) {
+    const Output o = rrbench(args);
+    EXPECT_EQ(o.status, 2) << args << ": " << o.text;
+    EXPECT_NE(o.text.find(says), std::string::npos) << args << ": " << o.text;
+  }
+}
+
+// Malformed results files given to merge, report or a resuming suite: exit 2 naming the file and
+// the run's field, and the file is left as it was.
+TEST(BadInput, MalformedResultsFilesAreRefused) {
+  const fs::path dir = fs::temp_directory_path() / "rrb_bad_results";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const nlohmann::json good = {{"problem", "paper-3r"}, {"solver", "hs-pinv"}, {"status", "ok"},
+                               {"program_version", "0.1.0+x"}, {"cell", {{"key", "ab"}, {"index", 0}}}};
+  std::vector<std::pair<nlohmann::json, std::string>> cases;
+  cases.push_back({nlohmann::json::array({3}), "/runs/0: expected a run object"});
+  for (const char* k : {"problem", "solver", "status"}) {
+    nlohmann::json r = good;
+    r[k] = nullptr;
+    std::string says = "/runs/0/";
+    says.append(k).append(": expected a string");
+    cases.push_back({nlohmann::json::array({r}), says});
+  }
+  {
+    nlohmann::json r = good;
+    r["cell"]["key"] = 12;
+    cases.push_back({nlohmann::json::array({r}), "/runs/0/cell/key: expected a string"});
+    r = good;
+    r["cell"]["index"] = -1;
+    cases.push_back({nlohmann::json::array({r}), "/runs/0/cell/index: expected an integer"});
+    r = good;
+    r["provenance"] = "yesterday";
+    cases.push_back({nlohmann::json::array({r}), "/runs/0/provenance: expected a provenance object"});
+  }
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [runs, says] = cases[i];
+    const fs::path f = dir / std::string("r").append(std::to_string(i)).append(".json");
+    const std::string text = nlohmann::json{{"schema_version", 1}, {"runs", runs}}.dump();
+    std::ofstream(f) << text;
+    for (const std::string& args : {"merge " + f.string() + " -o " + (dir / "m.json").string(),
+                                    "report " + f.string() + " --out " + (dir / "rep").string(),
+                                    "suite paper --out " + f.string()}) {
+      const Output o = rrbench(args);
+      EXPECT_EQ(o.status, 2) << args << ": " << o.text;
+      EXPECT_NE(o.text.find(f.string() + ": " + says), std::string::npos) << args << ": " << o.text;
+      std::ifstream back(f);
+      std::stringstream now;
+      now << back.rdbuf();
+      EXPECT_EQ(now.str(), text);
+    }
+    EXPECT_FALSE(fs::exists(dir / "m.json"));
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
