@@ -593,23 +593,33 @@ PowerLaw fit_power_law(const std::vector<double>& x, const std::vector<double>& 
 }
 
 void section_scaling(Report& rep, const std::vector<Run>& runs) {
-  // label -> dof -> times per step of the ok runs
+  // label -> dof -> times per step of the runs that took at least kScalingMinSteps steps. A run that
+  // ended early (diverged, singular, at its time limit) still measured the cost of the steps it
+  // took, which is what this section is about; such runs are counted in the table.
+  constexpr double kScalingMinSteps = 10;
   std::map<std::string, std::map<int, std::vector<double>>> by_label;
   std::map<std::string, std::set<std::string>> problems;
+  std::map<std::string, int> not_ok;
   for (const Run& r : runs)
-    if (r.ok && r.dof > 0 && std::isfinite(r.time_us) && r.time_us > 0) {
+    if (r.dof > 0 && std::isfinite(r.time_us) && r.time_us > 0 && r.kind != "whole_path" &&
+        std::isfinite(r.steps) && r.steps >= kScalingMinSteps) {
       by_label[r.label][r.dof].push_back(r.time_us);
       problems[r.label].insert(r.problem_key);
+      if (!r.ok) ++not_ok[r.label];
     }
   bool wanted = false;
   for (const auto& [label, dofs] : by_label) wanted = wanted || (dofs.size() >= 3 && problems[label].size() >= 3);
   if (!wanted) return;
   auto& md = rep.md;
   md << "## Scaling with the number of joints\n\n"
-     << "Median time per step of the ok runs at each number of joints n (the median over problems of the same n), "
-        "and the exponent p of a least-squares fit of ln t = ln c + p ln n.\n\n"
-     << "| method | joint counts | exponent p | us/step at smallest n | us/step at largest n |\n"
-     << "|---|---:|---:|---:|---:|\n";
+     << "Median time per step at each number of joints n (the median over problems of the same n), and the "
+        "exponent p of a least-squares fit of ln t = ln c + p ln n. Every local run that took at least "
+     << kScalingMinSteps
+     << " steps counts, including runs that ended early (diverged, singular, at their time limit): the time per "
+        "step they measured is the cost of the steps they took. Whole-path methods are left out (their time per "
+        "step is a solve spread over a grid).\n\n"
+     << "| method | joint counts | exponent p | us/step at smallest n | us/step at largest n | runs not ok |\n"
+     << "|---|---:|---:|---:|---:|---:|\n";
   Figure f;
   f.name = rep.unique("scaling-time-per-step");
   f.width = 1100;
@@ -635,7 +645,7 @@ void section_scaling(Report& rep, const std::vector<Run>& runs) {
     std::vector<double> fit;
     for (double v : n) fit.push_back(law.c * std::pow(v, exponent));
     md << "| " << cell_text(label) << " | " << n.size() << " | " << fixed(exponent, 2) << " | " << fmt(t.front(), 3)
-       << " | " << fmt(t.back(), 3) << " |\n";
+       << " | " << fmt(t.back(), 3) << " | " << not_ok[label] << " |\n";
     const std::string file = f.name + "-" + slug(label) + ".dat";
     gnuplot::write_data(rep.data(file), {"n", "median_us", "fitted_us"}, {n, t, fit});
     p.lines.push_back(

@@ -389,6 +389,31 @@ TEST_F(SyntheticSet, ScalingExponentIsTheLogLogSlope) {
   check_plots(*dir_, plots);
 }
 
+// A run that ended early still measured the cost of its steps: it counts in the scaling fit (and is
+// counted as not ok there); one with too few steps, or a whole-path run, does not.
+TEST(Report, ScalingCountsRunsThatEndedEarly) {
+  json runs = json::array();
+  const auto add = [&](int dof, const char* status, double steps, double us, const char* kind = "local") {
+    const std::string problem = std::string("q").append(std::to_string(dof));
+    runs.push_back({{"problem", problem}, {"problem_sha256", "sha-" + problem}, {"dof", dof}, {"solver", "D"},
+                    {"label", "D"}, {"kind", kind}, {"options", json::object()}, {"status", status}, {"message", ""},
+                    {"summary", {{"steps", steps}, {"time_per_step_us", {{"median", us}, {"p95", us}}}}}});
+  };
+  add(3, "ok", 1000, 3.0);
+  add(6, "solver_error", 400, 12.0);  // diverged after 400 steps: counts
+  add(12, "ok", 1000, 48.0);
+  add(24, "singular", 2, 1e6);        // two steps: too few to count
+  add(24, "ok", 100, 1e6, "whole_path");
+  const fs::path dir = fresh_dir("scaling_early");
+  write_report(results_document(runs), "early.json", dir.string());
+  const auto table = table_after(read(dir / "index.md"), "## Scaling");
+  ASSERT_TRUE(table.count("D"));
+  EXPECT_EQ(table.at("D")[1], "3");                     // n = 3, 6, 12
+  EXPECT_NEAR(std::stod(table.at("D")[2]), 2.0, 1e-6);  // t = n^2 / 3 exactly
+  EXPECT_EQ(table.at("D")[5], "1");
+  remove_unless_kept(dir);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Malformed and partial runs are reported as they are, never a crash.
 
