@@ -14,12 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "random_states.hpp"
 #include "problems/problem.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
 namespace rrb {
 namespace {
+
+using rrb::testing::RandomStates;
+using rrb::testing::sigma_ratio;
 
 using Eigen::Vector3d;
 
@@ -50,34 +54,6 @@ TorqueObjective range_objective(const Problem& p) {
 double cost(const StageData& s, const TorqueObjective& o, const VectorXd& qdd) {
   return (o.w.asDiagonal() * (s.M * qdd + s.h - o.c)).squaredNorm();
 }
-
-double sigma_ratio(const MatrixXd& A) {
-  const Eigen::JacobiSVD<MatrixXd> svd(A);
-  const VectorXd& sv = svd.singularValues();
-  return sv[sv.size() - 1] / sv[0];
-}
-
-// Random states with sigma_min/sigma_max of J at least 1e-2, so the methods are not singular.
-class RandomStates {
- public:
-  RandomStates(const Problem& p, unsigned seed) : p_(p), ws_(p.robot), s_(p.robot), rng_(seed) {}
-  const StageData& next() {
-    std::uniform_real_distribution<double> u(-1.5, 1.5);
-    const int n = p_.robot.dof();
-    for (;;) {
-      const VectorXd q = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng_); });
-      const VectorXd qd = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng_); });
-      evaluate_stage(p_, 0.3, 0, q, qd, ws_, s_);
-      if (sigma_ratio(s_.J) >= 1e-2) return s_;
-    }
-  }
-
- private:
-  const Problem& p_;
-  ChainWorkspace ws_;
-  StageData s_;
-  std::mt19937 rng_;
-};
 
 // KKT system of min |W (M x + h - c)|^2 s.t. J x = b:
 // [[M^T W^2 M, J^T], [J, 0]] [x; lambda] = [-M^T W^2 (h - c); b], by full-pivot LU.

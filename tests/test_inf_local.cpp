@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "random_states.hpp"
 #include "problems/problem.hpp"
 #include "solvers/method.hpp"
 #include "solvers/nlopt_adapter.hpp"
@@ -24,6 +25,10 @@
 
 namespace rrb {
 namespace {
+
+using rrb::testing::peak;
+using rrb::testing::RandomStates;
+using rrb::testing::sigma_ratio;
 
 using Eigen::Vector3d;
 
@@ -34,42 +39,6 @@ MadeMethod make(const std::string& name, const Problem& p, const OptionText& opt
   m.method->reset(p);
   return m;
 }
-
-// max_i |tau'_i|, from the definition: tau_i / tau_max_i above zero, tau_i / |tau_min_i| below.
-double peak(const PlanarChain& c, const VectorXd& tau) {
-  double pk = 0;
-  for (Eigen::Index i = 0; i < tau.size(); ++i)
-    pk = std::max(pk, tau[i] >= 0 ? tau[i] / c.tau_max[i] : -tau[i] / std::abs(c.tau_min[i]));
-  return pk;
-}
-
-double sigma_ratio(const MatrixXd& A) {
-  const Eigen::JacobiSVD<MatrixXd> svd(A);
-  const VectorXd& sv = svd.singularValues();
-  return sv[sv.size() - 1] / sv[0];
-}
-
-// Seeded random states with sigma_min/sigma_max of J at least 1e-2 (well inside min_rcond = 1e-3).
-class RandomStates {
- public:
-  RandomStates(const Problem& p, unsigned seed) : p_(p), ws_(p.robot), s_(p.robot), rng_(seed) {}
-  const StageData& next() {
-    std::uniform_real_distribution<double> u(-1.5, 1.5);
-    const int n = p_.robot.dof();
-    for (;;) {
-      const VectorXd q = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng_); });
-      const VectorXd qd = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng_); });
-      evaluate_stage(p_, 0.3, 0, q, qd, ws_, s_);
-      if (sigma_ratio(s_.J) >= 1e-2) return s_;
-    }
-  }
-
- private:
-  const Problem& p_;
-  ChainWorkspace ws_;
-  StageData s_;
-  std::mt19937 rng_;
-};
 
 struct Evaluated {
   StepResult result;
