@@ -7,7 +7,7 @@ ifeq ($(CI),true)
   CMAKE_FLAGS += -DRRB_WERROR=ON
 endif
 
-.PHONY: deps build run test results sanitize fuzz clean
+.PHONY: deps build run test results scaling sanitize fuzz clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -32,6 +32,12 @@ results: build
 	$(RRBENCH) report results/paper.json results/baselines.json --out results/report
 	$(RRBENCH) paper-note --out results/paper-3r.md
 	bash scripts/readme-table.sh results/paper-table.md README.md
+
+# Time per step against the number of joints: the scaling suite and its report (README, Performance).
+scaling: build
+	$(RRBENCH) suite scaling --rerun --out results/scaling.json > /dev/null
+	rm -rf results/scaling-report
+	$(RRBENCH) report results/scaling.json --out results/scaling-report
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
