@@ -534,13 +534,14 @@ void profiles(Report& rep, const RunTable& table, const ProblemList& problems) {
     if (widest->second.count(key)) common.keys.push_back(key);
   RunTable profiled;
   std::vector<std::string> left_out;
-  for (const auto& [label, by_problem] : table) {
+  for (const auto& entry : table) {  // (clang 14: a lambda cannot capture a structured binding)
+    const auto& runs_of = entry.second;
     const bool all =
-        std::all_of(common.keys.begin(), common.keys.end(), [&](const auto& k) { return by_problem.count(k); });
+        std::all_of(common.keys.begin(), common.keys.end(), [&](const auto& k) { return runs_of.count(k); });
     if (all)
-      profiled[label] = by_problem;
+      profiled[entry.first] = runs_of;
     else
-      left_out.push_back(label);
+      left_out.push_back(entry.first);
   }
   if (profiled.size() < 2 || common.keys.size() < 2) return;
   md << "Performance profiles (Dolan and More, 2002) over the " << count(common.keys.size(), "problem")

@@ -164,7 +164,12 @@ TEST_F(SuiteTest, CrashAndOverrunBecomeStatusesAndTheSuiteGoesOn) {
   const auto& runs = out.document["runs"];
   ASSERT_EQ(runs.size(), 3u);
   EXPECT_EQ(runs[0]["status"], "crash");
-  EXPECT_NE(runs[0]["message"].get<std::string>().find("signal 11 (SIGSEGV)"), std::string::npos) << runs[0]["message"];
+  // The signal that ended it: SIGSEGV, or SIGABRT under AddressSanitizer, which catches the SEGV
+  // and aborts (make sanitize sets abort_on_error).
+  const std::string message = runs[0]["message"].get<std::string>();
+  EXPECT_TRUE(message.find("signal 11 (SIGSEGV)") != std::string::npos ||
+              message.find("signal 6 (SIGABRT)") != std::string::npos)
+      << message;
   EXPECT_EQ(runs[1]["status"], "time_limit");
   EXPECT_EQ(runs[2]["status"], "ok");
   EXPECT_GE(runs[1]["wall_s"].get<double>(), 1.0);
