@@ -95,11 +95,7 @@ int cmd_run(const RunArgs& a) {
   }
   if (specs.empty())
     for (const auto& m : method_registry().list()) specs.push_back(parse_method_spec(m.name));
-  if (!a.out.empty()) {
-    const std::filesystem::path dir = std::filesystem::path(a.out).parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir))
-      throw InputError("command line", "--out " + a.out, "a file in an existing folder", "no folder " + dir.string());
-  }
+  if (!a.out.empty()) check_output_folder("--out", a.out);
 
   RolloutOptions ro;
   ro.record_series = a.series;
@@ -136,7 +132,7 @@ int cmd_run(const RunArgs& a) {
 struct SuiteArgs {
   std::string suite, out, shard = "1/1";
   int jobs = 1;
-  bool rerun = false, dry_run = false;
+  bool rerun = false, retry_failed = false, dry_run = false;
 };
 
 int cmd_suite(const SuiteArgs& a) {
@@ -145,6 +141,7 @@ int cmd_suite(const SuiteArgs& a) {
   o.out = a.out;
   o.jobs = a.jobs;
   o.rerun = a.rerun;
+  o.retry_failed = a.retry_failed;
   o.shard = parse_shard(a.shard);
   o.progress_bar = isatty(STDERR_FILENO) == 1;
   o.stop = &g_interrupted;
@@ -244,6 +241,7 @@ int rrb::rrbench_main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   suite->add_option("--out", sa.out, "Results JSON, rewritten atomically after every cell; cells already in it are not run again");
   suite->add_flag("--rerun", sa.rerun, "Run cells again even when --out has them");
+  suite->add_flag("--retry-failed", sa.retry_failed, "Run again the cells --out has with a status other than ok");
   suite->add_option("--shard", sa.shard, "Run slice I of N (cells whose index mod N is I-1), e.g. for a Slurm array");
   suite->add_flag("--dry-run", sa.dry_run, "List the cells that would run, and those already done");
 
@@ -278,6 +276,7 @@ int rrb::rrbench_main(int argc, char** argv) {
     if (run->parsed()) return cmd_run(ra);
     if (suite->parsed()) return cmd_suite(sa);
     if (merge->parsed()) {
+      check_output_folder("-o", merge_out);
       const nlohmann::json doc = merge_results(merge_in);
       write_file_atomically(merge_out, doc.dump(1) + "\n");
       std::cerr << "merged " << doc["runs"].size() << " runs from " << merge_in.size() << " files into " << merge_out
@@ -294,12 +293,14 @@ int rrb::rrbench_main(int argc, char** argv) {
       return 0;
     }
     if (gen_chain->parsed()) {
+      if (!gen_out.empty()) check_output_folder("--out", gen_out);
       const std::string text = generate_chain_json(gen_n).dump(2) + "\n";
       if (gen_out.empty()) std::cout << text;
       else write_file_atomically(gen_out, text);
       return 0;
     }
     if (note->parsed()) {
+      if (!note_out.empty()) check_output_folder("--out", note_out);
       const std::string text = paper_note();
       if (note_out.empty()) std::cout << text;
       else write_file_atomically(note_out, text);

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "problems/json_input.hpp"
 #include "rrb_git.hpp"
 
 namespace rrb {
@@ -156,6 +157,12 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     fs::remove(tmp, ec);
     throw std::runtime_error(path + ": cannot rename the temporary file into place");
   }
+}
+
+void check_output_folder(const std::string& option, const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw InputError("command line", option + " " + path, "a file in an existing folder", "no folder " + dir.string());
 }
 
 std::string markdown_table(const nlohmann::json& runs) {

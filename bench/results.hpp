@@ -27,6 +27,10 @@ nlohmann::json results_document(nlohmann::json runs);
 // half-written file. Throws std::runtime_error naming the path on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
 
+// A file to be written at `path` (given on the command line as `option`) must be in an existing
+// folder: an InputError (exit status 2) before any work, not a failure after it.
+void check_output_folder(const std::string& option, const std::string& path);
+
 // The Markdown comparison table of a results document's runs.
 std::string markdown_table(const nlohmann::json& runs);
 

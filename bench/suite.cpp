@@ -1,6 +1,7 @@
 #include "bench/suite.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -131,8 +132,11 @@ std::vector<std::string> expand_method_grid(const std::string& text) {
     if (!value.empty() && value.front() == '[') {
       if (value.back() != ']' || value.size() < 3)
         throw OptionError(key, "a grid [v1,v2,...] with at least one value", value);
+      const std::string inner = value.substr(1, value.size() - 2);
+      if (inner.back() == ',' || inner.find('[') != std::string::npos)
+        throw OptionError(key, "a grid [v1,v2,...] without empty or nested values", value);
       std::vector<std::string> values;
-      std::stringstream in(value.substr(1, value.size() - 2));
+      std::stringstream in(inner);
       for (std::string v; std::getline(in, v, ',');) {
         if (v.empty()) throw OptionError(key, "a grid [v1,v2,...] without empty values", value);
         values.push_back(v);
@@ -145,6 +149,10 @@ std::vector<std::string> expand_method_grid(const std::string& text) {
   }
   std::vector<std::string> out{name + ":"};
   for (const auto& [key, values] : axes) {
+    // Checked before the product is built: a long grid of long grids must not exhaust memory.
+    if (out.size() * std::max<std::size_t>(1, values.size()) > kMaxGridPoints)
+      throw OptionError(key, "a grid of at most " + std::to_string(kMaxGridPoints) + " points per method entry",
+                        "more");
     std::vector<std::string> next;
     for (const auto& prefix : out) {
       const std::string sep = prefix.back() == ':' ? "" : ",";
@@ -152,29 +160,22 @@ std::vector<std::string> expand_method_grid(const std::string& text) {
       for (const auto& v : values) next.push_back(prefix + sep + key + "=" + v);
     }
     out = std::move(next);
-    if (out.size() > kMaxGridPoints)
-      throw OptionError(key, "a grid of at most " + std::to_string(kMaxGridPoints) + " points per method entry",
-                        std::to_string(out.size()) + " points");
   }
   return out;
 }
 
 Shard parse_shard(const std::string& text) {
+  // Digits only on both sides of the slash (no sign, no space), 1 <= I <= N.
   const auto slash = text.find('/');
-  auto bad = [&]() -> Shard {
-    throw InputError("command line", "--shard", "I/N with 1 <= I <= N (e.g. 2/8)", "\"" + text + "\"");
+  std::size_t i = 0, n = 0;
+  auto whole = [](const std::string& part, std::size_t& v) {
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    return ec == std::errc() && end == part.data() + part.size() && !part.empty();
   };
-  if (slash == std::string::npos) return bad();
-  try {
-    std::size_t used_i = 0, used_n = 0;
-    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
-    const unsigned long i = std::stoul(a, &used_i), n = std::stoul(b, &used_n);
-    if (used_i != a.size() || used_n != b.size() || a.front() == '-' || b.front() == '-' || i < 1 || n < 1 || i > n)
-      return bad();
-    return {i, n};
-  } catch (const std::exception&) {
-    return bad();
-  }
+  if (slash == std::string::npos || !whole(text.substr(0, slash), i) || !whole(text.substr(slash + 1), n) || i < 1 ||
+      n < 1 || i > n)
+    throw InputError("command line", "--shard", "I/N with 1 <= I <= N (e.g. 2/8)", "\"" + text + "\"");
+  return {i, n};
 }
 
 bool in_shard(const SuiteCell& c, const Shard& s) { return c.index % s.count == s.index - 1; }

@@ -1,5 +1,7 @@
 #include "bench/suite_run.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,9 +14,12 @@
 #include <limits>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "bench/results.hpp"
 #include "problems/json_input.hpp"
@@ -66,11 +71,13 @@ nlohmann::json failed_run(const Suite& suite, const SuiteCell& c, const std::str
 }
 
 // The child: runs the cell and writes its JSON to `tmp`. Never returns.
-[[noreturn]] void run_cell_in_child(const Suite& suite, const SuiteCell& c, const std::string& tmp) {
-  // The parent decides when a cell stops: interrupts reach it, and it kills us; if it dies, so do we.
+[[noreturn]] void run_cell_in_child(const Suite& suite, const SuiteCell& c, const std::string& tmp, pid_t parent) {
+  // The parent decides when a cell stops: interrupts reach it, and it kills us; if it dies, so do we
+  // (and if it died before we asked to be told, we are already an orphan: stop now).
   std::signal(SIGINT, SIG_IGN);
   std::signal(SIGTERM, SIG_IGN);
   prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) std::_Exit(5);
   int rc = 0;
   try {
     RolloutOptions ro;
@@ -81,12 +88,16 @@ nlohmann::json failed_run(const Suite& suite, const SuiteCell& c, const std::str
     for (const auto& [k, v] : identity.items()) run[k] = v;
     run["provenance"] = provenance();
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << run.dump();
+    out << run.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     out.flush();
     rc = out ? 0 : 3;
   } catch (const std::exception& e) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << nlohmann::json{{"exception", e.what()}}.dump();
+    out << nlohmann::json{{"exception", e.what()}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    rc = 4;
+  } catch (...) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << nlohmann::json{{"exception", "an exception of unknown type"}}.dump();
     rc = 4;
   }
   std::_Exit(rc);
@@ -134,6 +145,51 @@ nlohmann::json suite_header(const Suite& suite, const SuiteRunOptions& o) {
           {"shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count)}};
 }
 
+// A private folder (mkdtemp) for the children's result files, removed with everything in it.
+struct CellFolder {
+  fs::path path;
+  CellFolder() {
+    std::string t = (fs::temp_directory_path() / "rrbench-cells-XXXXXX").string();
+    if (!mkdtemp(t.data())) throw std::runtime_error("cannot create a temporary folder: " + std::string(std::strerror(errno)));
+    path = t;
+  }
+  ~CellFolder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  CellFolder(const CellFolder&) = delete;
+  CellFolder& operator=(const CellFolder&) = delete;
+};
+
+// Holds OUT.lock (flock) while a suite writes OUT, so two runs given the same --out (a requeued job
+// overlapping its predecessor, two shards with one file) cannot interleave their results.
+class OutLock {
+ public:
+  explicit OutLock(const std::string& out) {
+    if (out.empty()) return;
+    path_ = out + ".lock";
+    fd_ = open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open: " + std::strerror(errno));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      fd_ = -1;
+      throw InputError("command line", "--out " + out, "a results file no other rrbench suite is writing",
+                       "one locked by another process (" + path_ + ")");
+    }
+  }
+  ~OutLock() {
+    if (fd_ < 0) return;
+    unlink(path_.c_str());
+    close(fd_);
+  }
+  OutLock(const OutLock&) = delete;
+  OutLock& operator=(const OutLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 // A run read back from a results file has the fields resuming, merging and reporting rely on, of
 // the right types; anything else is an InputError naming the file and the run.
 void check_run(const JsonField& run) {
@@ -143,6 +199,14 @@ void check_run(const JsonField& run) {
     if (auto f = run.find(k)) f->string();
   if (auto f = run.find("options"); f && !f->json().is_object()) f->fail("an object of option values");
   if (auto f = run.find("provenance"); f && !f->json().is_object()) f->fail("a provenance object");
+  if (auto f = run.find("summary")) {  // what the table reads of it
+    if (!f->json().is_object()) f->fail("a summary object");
+    for (const char* k : {"eps_mean", "beta_mean", "tau_norm_peak", "path_error_max", "time_total_s"}) f->at(k).number();
+    f->at("limit_violations").integer(0, std::numeric_limits<int>::max());
+    const JsonField t = f->at("time_per_step_us");
+    t.at("median").number();
+    t.at("p95").number();
+  }
   if (auto c = run.find("cell")) {
     if (!c->json().is_object()) c->fail("a cell object {\"key\", \"index\", ...}");
     c->at("key").string();
@@ -184,7 +248,9 @@ SuitePlan plan_suite(const Suite& suite, const SuiteRunOptions& o) {
   for (const SuiteCell& c : suite.cells) {
     in_suite.insert(c.key);
     if (!in_shard(c, o.shard)) continue;
-    const bool have = existing.count(c.key) > 0;
+    const auto it = existing.find(c.key);
+    const bool have = it != existing.end() &&
+                      !(o.retry_failed && it->second.value("status", "") != "ok");
     if (have && !o.rerun) plan.done.push_back(&c);
     else plan.to_run.push_back(&c);
   }
@@ -198,33 +264,28 @@ SuitePlan plan_suite(const Suite& suite, const SuiteRunOptions& o) {
 
 SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
   std::ostream& log = o.log ? *o.log : std::cerr;
-  if (!o.out.empty()) {
-    const fs::path dir = fs::path(o.out).parent_path();
-    if (!dir.empty() && !fs::is_directory(dir))
-      throw InputError("command line", "--out " + o.out, "a file in an existing folder", "no folder " + dir.string());
-  }
+  if (!o.out.empty()) check_output_folder("--out", o.out);
+  const OutLock lock(o.out);
   SuitePlan plan = plan_suite(suite, o);
   SuiteOutcome outcome;
   outcome.selected = plan.to_run.size() + plan.done.size();
   outcome.reused = plan.done.size();
 
   // Results by cell key: what the file has, replaced by what finishes.
-  std::vector<nlohmann::json> kept(plan.kept_runs.begin(), plan.kept_runs.end());
-  std::map<std::string, nlohmann::json> fresh;
+  const std::vector<nlohmann::json> kept(plan.kept_runs.begin(), plan.kept_runs.end());
+  std::unordered_map<std::string, std::size_t> kept_index;  // key -> position in kept
+  for (std::size_t i = 0; i < kept.size(); ++i) kept_index.emplace(kept[i]["cell"]["key"].get<std::string>(), i);
+  std::unordered_map<std::string, nlohmann::json> fresh;
   auto document = [&] {
     nlohmann::json runs = nlohmann::json::array();
-    std::set<std::string> written;
+    std::unordered_set<std::string> written;
     for (const SuiteCell& c : suite.cells)
       if (auto it = fresh.find(c.key); it != fresh.end()) {
         runs.push_back(it->second);
         written.insert(c.key);
-      } else {
-        for (const auto& r : kept)
-          if (r["cell"]["key"] == c.key) {
-            runs.push_back(r);
-            written.insert(c.key);
-            break;
-          }
+      } else if (auto k = kept_index.find(c.key); k != kept_index.end()) {
+        runs.push_back(kept[k->second]);
+        written.insert(c.key);
       }
     for (const auto& r : kept)
       if (!written.count(r["cell"]["key"].get<std::string>())) runs.push_back(r);
@@ -279,54 +340,73 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
 
   std::cout.flush();
   log.flush();
-  const std::string tmp_base = (fs::temp_directory_path() / ("rrbench-" + std::to_string(getpid()) + "-")).string();
-  while (next < total || !running.empty()) {
-    if (o.stop && o.stop->load()) break;
-    while (next < total && running.size() < static_cast<std::size_t>(std::max(1, o.jobs))) {
-      Running r;
-      r.cell = plan.to_run[next++];
-      r.tmp = tmp_base + std::to_string(r.cell->index) + ".json";
-      r.start = Clock::now();
-      r.pid = fork();
-      if (r.pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-      if (r.pid == 0) run_cell_in_child(suite, *r.cell, r.tmp);
-      current = cell_name(suite, *r.cell);
-      running.push_back(r);
-      draw(true);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    for (std::size_t i = 0; i < running.size();) {
-      Running& r = running[i];
-      int st = 0;
-      const pid_t w = waitpid(r.pid, &st, WNOHANG);
-      const double limit = r.cell->time_limit_s;
-      if (w == r.pid) {
-        finish(r, collect(suite, r, st));
-      } else if (limit > 0 && seconds_since(r.start) > limit + std::max(1.0, o.kill_grace_fraction * limit)) {
-        kill(r.pid, SIGKILL);
-        waitpid(r.pid, &st, 0);
-        std::error_code ec;
-        fs::remove(r.tmp, ec);
-        finish(r, failed_run(suite, *r.cell, "time_limit",
-                             "killed after " + format_number(seconds_since(r.start)) + " s: the cell's limit is " +
-                                 format_number(limit) + " s"));
-      } else {
-        ++i;
-        continue;
-      }
-      running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-    }
-    draw(false);  // the clock moves on
-  }
-  if (o.stop && o.stop->load()) {
-    outcome.interrupted = true;
+  // Children must stay waitable whatever the caller inherited.
+  std::signal(SIGCHLD, SIG_DFL);
+  const CellFolder folder;
+  const pid_t self = getpid();
+  // Kills and reaps what is still running: on an interrupt, and when the parent itself fails.
+  auto abandon = [&] {
     for (Running& r : running) {
       kill(r.pid, SIGKILL);
       int st = 0;
       waitpid(r.pid, &st, 0);
-      std::error_code ec;
-      fs::remove(r.tmp, ec);
     }
+    running.clear();
+  };
+  try {
+    while (next < total || !running.empty()) {
+      if (o.stop && o.stop->load()) break;
+      while (next < total && running.size() < static_cast<std::size_t>(std::max(1, o.jobs))) {
+        Running r;
+        r.cell = plan.to_run[next++];
+        r.tmp = (folder.path / ("cell-" + std::to_string(r.cell->index) + ".json")).string();
+        r.start = Clock::now();
+        r.pid = fork();
+        if (r.pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+        if (r.pid == 0) run_cell_in_child(suite, *r.cell, r.tmp, self);
+        current = cell_name(suite, *r.cell);
+        running.push_back(r);
+        draw(true);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      for (std::size_t i = 0; i < running.size();) {
+        Running& r = running[i];
+        int st = 0;
+        const pid_t w = waitpid(r.pid, &st, WNOHANG);
+        const double limit = r.cell->time_limit_s;
+        if (w == r.pid) {
+          finish(r, collect(suite, r, st));
+        } else if (w < 0) {
+          finish(r, failed_run(suite, *r.cell, "crash",
+                               std::string("lost the cell's process: waitpid: ") + std::strerror(errno)));
+        } else if (limit > 0 && seconds_since(r.start) > limit + std::max(1.0, o.kill_grace_fraction * limit)) {
+          kill(r.pid, SIGKILL);
+          waitpid(r.pid, &st, 0);
+          // It may have finished just before the kill: then its result stands.
+          if (WIFEXITED(st)) {
+            finish(r, collect(suite, r, st));
+          } else {
+            std::error_code ec;
+            fs::remove(r.tmp, ec);
+            finish(r, failed_run(suite, *r.cell, "time_limit",
+                                 "killed after " + format_number(seconds_since(r.start)) + " s: the cell's limit is " +
+                                     format_number(limit) + " s"));
+          }
+        } else {
+          ++i;
+          continue;
+        }
+        running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      }
+      draw(false);  // the clock moves on
+    }
+  } catch (...) {
+    abandon();
+    throw;
+  }
+  if (o.stop && o.stop->load()) {
+    outcome.interrupted = true;
+    abandon();
   }
   if (o.progress_bar) log << "\r\033[K";
   save();
@@ -339,7 +419,8 @@ nlohmann::json merge_results(const std::vector<std::string>& files) {
   nlohmann::json runs = nlohmann::json::array();
   nlohmann::json sources = nlohmann::json::array();
   std::set<std::string> keys;
-  std::string version, version_file;
+  std::optional<std::string> version;
+  std::string version_file;
   std::size_t duplicates = 0;
   for (const std::string& file : files) {
     const nlohmann::json doc = read_json_file(file);
@@ -357,11 +438,13 @@ nlohmann::json merge_results(const std::vector<std::string>& files) {
         if (!prov.json().is_object()) prov.fail("a provenance object");
         v = prov.at("version").string() + "+" + prov.at("git_commit").string();
       }
-      if (version.empty()) {
+      if (!version) {
         version = v;
         version_file = file;
-      } else if (v != version) {
-        run.fail("runs of one program version, " + version + " (as in " + version_file + ")", "\"" + v + "\"");
+      } else if (v != *version) {
+        run.fail("runs of one program version, " + (version->empty() ? "(none recorded)" : *version) + " (as in " +
+                     version_file + ")",
+                 "\"" + v + "\"");
       }
       nlohmann::json r = run.json();
       if (!r.contains("provenance") && doc.contains("provenance")) r["provenance"] = doc["provenance"];

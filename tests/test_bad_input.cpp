@@ -113,7 +113,12 @@ TEST(BadInput, MalformedSuiteArgumentsAreRefused) {
            {"suite paper --shard 5/4", "--shard: expected I/N"},
            {"suite paper --shard x", "--shard: expected I/N"},
            {"merge no-such.json -o x.json", "no-such.json"},
-           {"suite paper --out /no/such/folder/r.json", "no folder /no/such/folder"}}) {
+           {"suite paper --out /no/such/folder/r.json", "no folder /no/such/folder"},
+           {"suite paper --shard 1/-3", "--shard: expected I/N"},
+           {"merge " + std::string(RRB_SOURCE_DIR) + "/results/paper.json -o /no/such/folder/m.json",
+            "-o /no/such/folder/m.json: expected a file in an existing folder"},
+           {"gen chain --n 5 --out /no/such/folder/c.json", "no folder /no/such/folder"},
+           {"paper-note --out /no/such/folder/n.md", "no folder /no/such/folder"}}) {
     const Output o = rrbench(args);
     EXPECT_EQ(o.status, 2) << args << ": " << o.text;
     EXPECT_NE(o.text.find(says), std::string::npos) << args << ": " << o.text;

@@ -2,6 +2,8 @@
 // parallel jobs), merging shards, and the command line (dry run, interrupt and resume).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -94,12 +96,19 @@ TEST(SuiteGrid, ExpandsTheProductInOrder) {
   EXPECT_THROW(expand_method_grid("tma:r=[0.1,0.2"), OptionError);
   EXPECT_THROW(expand_method_grid("tma:r=[]"), OptionError);
   EXPECT_THROW(expand_method_grid("tma:r=[0.1,,0.2]"), OptionError);
+  EXPECT_THROW(expand_method_grid("tma:r=[0.1,]"), OptionError);
+  EXPECT_THROW(expand_method_grid("tma:r=[[0.1]]"), OptionError);
+  // A product too large is refused before it is built (200 x 200 x 200 = 8e6 points).
+  std::string big = "[0";
+  for (int i = 1; i < 200; ++i) big.append(",").append(std::to_string(i));
+  big += "]";
+  EXPECT_THROW(expand_method_grid("tma:r=" + big + ",k=" + big + ",max_iterations=" + big), OptionError);
 }
 
 TEST(SuiteShard, ShardsPartitionTheCells) {
   EXPECT_EQ(parse_shard("3/8").index, 3u);
   EXPECT_EQ(parse_shard("3/8").count, 8u);
-  for (const char* bad : {"0/4", "5/4", "1/0", "a/b", "2", "-1/3", "1/3x", ""}) EXPECT_THROW(parse_shard(bad), InputError) << bad;
+  for (const char* bad : {"0/4", "5/4", "1/0", "a/b", "2", "-1/3", "1/3x", "", "1/ 3", "1/-3", " 1/3", "1/3/4"}) EXPECT_THROW(parse_shard(bad), InputError) << bad;
   const Suite s = load_suite("sweeps");
   for (std::size_t n : {1u, 2u, 3u, 7u}) {
     std::multiset<std::size_t> seen;
@@ -178,6 +187,33 @@ TEST_F(SuiteTest, CrashAndOverrunBecomeStatusesAndTheSuiteGoesOn) {
   // The file holds the same, and a line per finished cell went to the log.
   EXPECT_EQ(nlohmann::json::parse(slurp(o.out))["runs"].size(), 3u);
   EXPECT_NE(log.str().find("[3/3] paper-3r / hs-pinv: ok"), std::string::npos) << log.str();
+  // --retry-failed runs the two failures again and keeps the finished cell.
+  o.retry_failed = true;
+  const SuiteOutcome retried = run_suite(load_suite((dir_ / "f.json").string()), o);
+  EXPECT_EQ(retried.ran, 2u);
+  EXPECT_EQ(retried.reused, 1u);
+  EXPECT_EQ(measured(retried.document["runs"][2]), measured(runs[2]));
+}
+
+TEST_F(SuiteTest, AResultsFileBeingWrittenByAnotherSuiteIsRefused) {
+  const nlohmann::json suite = {{"name", "lock"}, {"experiments", {{{"problems", {"paper-3r"}}, {"methods", {"hs-pinv"}}}}}};
+  const Suite s = load_suite(write("l.json", suite).string());
+  SuiteRunOptions o;
+  o.out = (dir_ / "out.json").string();
+  std::ostringstream log;
+  o.log = &log;
+  {
+    // Another process holds the lock (a second open file description: flock excludes it as it
+    // would another process).
+    const int fd = open((o.out + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(flock(fd, LOCK_EX), 0);
+    EXPECT_THROW(run_suite(s, o), InputError);
+    EXPECT_FALSE(fs::exists(o.out));
+    close(fd);
+  }
+  EXPECT_EQ(run_suite(s, o).ran, 1u);  // free again
+  EXPECT_FALSE(fs::exists(o.out + ".lock"));
 }
 
 TEST_F(SuiteTest, ResumeSkipsFinishedCellsAndRerunRedoesThem) {
