@@ -16,9 +16,8 @@
 #include <string>
 #include <vector>
 
-
-#include "random_states.hpp"
 #include "bench/rollout.hpp"
+#include "random_states.hpp"
 #include "problems/problem.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
@@ -42,9 +41,6 @@
 #if RRB_COUNT_MALLOC
 namespace {
 
-using rrb::testing::peak;
-using rrb::testing::RandomStates;
-using rrb::testing::sigma_ratio;
 std::atomic<long> g_allocations{0};
 }
 extern "C" {
@@ -78,6 +74,10 @@ int posix_memalign(void** p, std::size_t alignment, std::size_t size) noexcept {
 
 namespace rrb {
 namespace {
+
+using rrb::testing::peak;
+using rrb::testing::RandomStates;
+using rrb::testing::sigma_ratio;
 
 MadeMethod make(const std::string& name, const Problem& p, const OptionText& opts = {}) {
   MadeMethod m = method_registry().make(name, opts);
