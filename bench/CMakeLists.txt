@@ -1,6 +1,9 @@
-# Runner, results and the rrbench executable.
-add_library(rrb_bench rollout.cpp results.cpp runner.cpp paper_note.cpp start_optimiser.cpp cli.cpp
-            suite.cpp suite_run.cpp report.cpp gnuplot.cpp)
+# The benchmark layer: running methods (run/), the results format (record/), suites (suite/), reports
+# (report/), the paper note (paper/), and the rrbench command line (cli.cpp, main.cpp).
+file(GLOB RRB_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/record/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/suite/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/paper/*.cpp)
+add_library(rrb_bench ${RRB_BENCH_SOURCES})
 add_dependencies(rrb_bench rrb_git_version)
 target_include_directories(rrb_bench PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rrb_bench PUBLIC rrb_solvers PRIVATE rrb_warnings CLI11::CLI11)

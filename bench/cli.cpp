@@ -1,5 +1,6 @@
 // rrbench: the command line of the suite. Exit status 0 on success, 2 on bad input (one message
 // naming the file and field), 1 on any other failure, 130 when interrupted.
+#include "problems/io/problem_file.hpp"
 #include "bench/cli.hpp"
 
 #include <CLI/CLI.hpp>
@@ -11,14 +12,17 @@
 #include <iostream>
 #include <unistd.h>
 
-#include "bench/paper_note.hpp"
-#include "bench/results.hpp"
-#include "bench/runner.hpp"
-#include "bench/report.hpp"
-#include "bench/start_optimiser.hpp"
-#include "bench/suite_run.hpp"
-#include "problems/generate.hpp"
-#include "problems/json_input.hpp"
+#include "bench/paper/paper_note.hpp"
+#include "bench/record/atomic_file.hpp"
+#include "bench/record/csv.hpp"
+#include "bench/record/results_io.hpp"
+#include "bench/record/table.hpp"
+#include "bench/run/runner.hpp"
+#include "bench/report/report.hpp"
+#include "bench/run/start_optimiser.hpp"
+#include "bench/suite/suite_run.hpp"
+#include "problems/io/generate.hpp"
+#include "problems/io/json_input.hpp"
 #include "solvers/method.hpp"
 
 namespace {
@@ -57,7 +61,7 @@ int cmd_list() {
 }
 
 struct RunArgs {
-  std::vector<std::string> problems, problem_files, solvers;
+  std::vector<std::string> problems, problem_files, methods;
   std::string out;
   bool series = false;
   int repeat = 1;
@@ -70,9 +74,9 @@ int cmd_run(const RunArgs& a) {
   // Everything is read and validated before the first run, so bad input never half-writes.
   std::vector<Problem> problems;
   for (const auto& n : a.problems) problems.push_back(load_catalogue_problem(n));
-  for (const auto& f : a.problem_files) problems.push_back(load_problem_file(f));
+  for (const auto& f : a.problem_files) problems.push_back(read_problem_file(f));
   if (problems.empty()) problems.push_back(load_catalogue_problem("paper-3r"));
-  std::vector<nlohmann::json> start_info(problems.size());
+  std::vector<nlohmann::json> start_info(problems.size());  // the search's record, per problem
   if (a.optimise_start)
     for (std::size_t i = 0; i < problems.size(); ++i) {
       std::cerr << "optimising the start of " << problems[i].name << " (" << a.start.objective << ", "
@@ -84,17 +88,9 @@ int cmd_run(const RunArgs& a) {
       start_info[i] = std::move(sr.info);
     }
   std::vector<MethodSpec> specs;
-  for (const auto& s : a.solvers) {
-    try {
-      specs.push_back(parse_method_spec(s));
-    } catch (const OptionError& e) {
-      throw InputError("command line", "-s " + s, e.expected() + " for option " + e.option(), e.found());
-    } catch (const std::out_of_range& e) {
-      throw InputError("command line", "-s " + s, "a registered method (rrbench list)", e.what());
-    }
-  }
+  for (const auto& s : a.methods) specs.push_back(parse_method_spec(s, "command line", "-m " + s));
   if (specs.empty())
-    for (const auto& m : method_registry().list()) specs.push_back(parse_method_spec(m.name));
+    for (const auto& m : method_registry().list()) specs.push_back(parse_method_spec(m.name, "registry", m.name));
   if (!a.out.empty()) check_output_folder("--out", a.out);
 
   RolloutOptions ro;
@@ -103,7 +99,7 @@ int cmd_run(const RunArgs& a) {
   ro.stop = &g_interrupted;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  nlohmann::json runs = nlohmann::json::array();
+  std::vector<RunRecord> runs;
   const std::size_t total = problems.size() * specs.size();
   for (std::size_t pi = 0; pi < problems.size(); ++pi)
     for (const auto& spec : specs) {
@@ -111,13 +107,14 @@ int cmd_run(const RunArgs& a) {
       if (g_interrupted) break;
       std::cerr << "[" << runs.size() + 1 << "/" << total << "] " << p.name << " / " << spec.label << " ..."
                 << std::flush;
-      nlohmann::json run = execute_run(p, spec, ro, a.repeat);
-      if (!start_info[pi].is_null()) run["start_optimisation"] = start_info[pi];
-      if (g_interrupted) break;  // the run in flight was cut short: not a result
-      runs.push_back(std::move(run));
-      std::cerr << " " << runs.back()["status"].get<std::string>() << "\n";
+      RunRecord run = execute_run(p, spec, ro, a.repeat);
+      run.start_optimisation = start_info[pi];
+      if (g_interrupted || run.interrupted) break;  // the run in flight was cut short: not a result
+      std::cerr << " " << to_string(run.status) << "\n";
       // Written after every run, atomically: an interruption loses at most the run in flight.
-      if (!a.out.empty()) write_file_atomically(a.out, results_document(runs).dump(1) + "\n");
+      if (!a.out.empty()) store_series(a.out, run);
+      runs.push_back(std::move(run));
+      if (!a.out.empty()) write_results_file(a.out, new_document(runs));
     }
   std::cout << markdown_table(runs);
   if (g_interrupted) {
@@ -167,9 +164,9 @@ int cmd_suite(const SuiteArgs& a) {
   std::set<std::string> mine;
   for (const SuiteCell& c : suite.cells)
     if (in_shard(c, o.shard)) mine.insert(c.key);
-  nlohmann::json rows = nlohmann::json::array();
-  for (const auto& r : out.document["runs"])
-    if (mine.count(r["cell"]["key"].get<std::string>())) rows.push_back(r);
+  std::vector<RunRecord> rows;
+  for (const RunRecord& r : out.document.runs)
+    if (r.cell && mine.count(r.cell->key)) rows.push_back(r);
   std::cout << markdown_table(rows);
   std::cerr << "suite " << suite.name << ": " << out.ran << " cells run (" << out.failed << " not ok), " << out.reused
             << " reused" << (a.out.empty() ? "" : "; results in " + a.out) << "\n";
@@ -180,24 +177,23 @@ int cmd_suite(const SuiteArgs& a) {
   return 0;
 }
 
-// Several results files for one report: joined as by `merge`; a cell measured twice (a suite with
-// series and one without, say) is shown once, the run with series preferred.
-nlohmann::json results_for_report(const std::vector<std::string>& files) {
-  nlohmann::json doc = merge_results(files);
-  nlohmann::json runs = nlohmann::json::array();
+// Several results files for one report: joined as by `merge`, with their series; a cell measured
+// twice (a suite with series and one without, say) is shown once, the run with series preferred.
+ResultsDocument results_for_report(const std::vector<std::string>& files) {
+  ResultsDocument doc = merge_results(files, /*with_series=*/true);
+  std::vector<RunRecord> runs;
   std::map<std::string, std::size_t> seen;
-  for (auto& r : doc["runs"]) {
-    const std::string id = r.value("problem_sha256", "") + "|" + r.value("solver", "") + "|" +
-                           r.value("options", nlohmann::json::object()).dump();
+  for (RunRecord& r : doc.runs) {
+    const std::string id = r.problem_sha256 + "|" + r.method + "|" + r.options.dump();
     auto it = seen.find(id);
     if (it == seen.end()) {
       seen.emplace(id, runs.size());
       runs.push_back(std::move(r));
-    } else if (!runs[it->second].contains("series") && r.contains("series")) {
+    } else if (runs[it->second].series.empty() && !r.series.empty()) {
       runs[it->second] = std::move(r);
     }
   }
-  doc["runs"] = std::move(runs);
+  doc.runs = std::move(runs);
   return doc;
 }
 
@@ -214,8 +210,9 @@ int rrb::rrbench_main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run methods on problems; print the comparison table");
   run->add_option("-p,--problem", ra.problems, "Catalogue problem name (repeatable; default paper-3r)");
   run->add_option("--problem-file", ra.problem_files, "Problem JSON file (repeatable)");
-  run->add_option("-s,--solver", ra.solvers,
-                  "Method with options, NAME[:k=v,...] (repeatable; default every registered method)");
+  run->add_option("-m,--method,-s,--solver", ra.methods,
+                  "Method with options, NAME[:k=v,...] (repeatable; default every registered method; -s/--solver "
+                  "is the old spelling)");
   run->add_option("--out", ra.out, "Write the results JSON here (atomically)");
   run->add_flag("--series", ra.series, "Record per-node series in the JSON");
   run->add_option("--repeat", ra.repeat, "Run each cell N times and pool the timings")->check(CLI::Range(1, 1000));
@@ -253,6 +250,11 @@ int rrb::rrbench_main(int argc, char** argv) {
 
   std::vector<std::string> report_in;
   std::string report_out;
+  std::string export_in, export_csv;
+  auto* exp = app.add_subcommand("export", "Write a results file's runs as CSV, one flat row per run");
+  exp->add_option("results", export_in, "Results file")->required();
+  exp->add_option("--csv", export_csv, "CSV file to write (atomically)")->required();
+
   auto* report = app.add_subcommand("report", "Write DIR/index.md with tables and gnuplot plots (SVG and PNG) of results");
   report->add_option("results", report_in, "Results files (joined as by merge)")->required();
   report->add_option("--out", report_out, "Report folder (created if missing)")->required();
@@ -277,14 +279,22 @@ int rrb::rrbench_main(int argc, char** argv) {
     if (suite->parsed()) return cmd_suite(sa);
     if (merge->parsed()) {
       check_output_folder("-o", merge_out);
-      const nlohmann::json doc = merge_results(merge_in);
-      write_file_atomically(merge_out, doc.dump(1) + "\n");
-      std::cerr << "merged " << doc["runs"].size() << " runs from " << merge_in.size() << " files into " << merge_out
-                << " (" << doc["duplicates_dropped"].get<std::size_t>() << " duplicate cells dropped)\n";
+      ResultsDocument doc = merge_results(merge_in, /*with_series=*/true);
+      for (RunRecord& r : doc.runs) store_series(merge_out, r);
+      write_results_file(merge_out, doc);
+      std::cerr << "merged " << doc.runs.size() << " runs from " << merge_in.size() << " files into " << merge_out
+                << " (" << doc.duplicates_dropped << " duplicate cells dropped)\n";
+      return 0;
+    }
+    if (exp->parsed()) {
+      check_output_folder("--csv", export_csv);
+      const ResultsDocument doc = read_results_file(export_in);
+      write_file_atomically(export_csv, runs_csv(doc.runs, doc.provenance));
+      std::cerr << "wrote " << doc.runs.size() << " runs to " << export_csv << "\n";
       return 0;
     }
     if (report->parsed()) {
-      const nlohmann::json doc = results_for_report(report_in);
+      const ResultsDocument doc = results_for_report(report_in);
       std::string name;
       for (const auto& f : report_in) name += (name.empty() ? "" : ", ") + std::filesystem::path(f).filename().string();
       std::filesystem::create_directories(report_out);

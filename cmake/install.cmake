@@ -14,8 +14,8 @@ install(TARGETS rrb_problems rrb_solvers rrb_bench rrbench EXPORT rrbenchTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(dir problems solvers bench)
-  file(GLOB headers ${PROJECT_SOURCE_DIR}/${dir}/*.hpp)
-  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rrbench/${dir})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rrbench/${dir}
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "micro" EXCLUDE PATTERN "suites" EXCLUDE PATTERN "catalogue" EXCLUDE)
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/catalogue/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rrbench/catalogue)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/bench/suites/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rrbench/suites)

@@ -1,13 +1,13 @@
 // libFuzzer target for the problem loader, the suite loader and the method-spec parser. Bad input must end as an
-// InputError or OptionError (or std::out_of_range for an unknown method name); anything else
-// escaping, a crash, or a sanitizer report is a bug.
+// InputError; anything else escaping, a crash, or a sanitizer report is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
-#include "bench/suite.hpp"
-#include "problems/json_input.hpp"
-#include "problems/problem.hpp"
+#include "bench/run/method_spec.hpp"
+#include "bench/suite/suite.hpp"
+#include "problems/io/json_input.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -28,10 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // As a method spec "name:k=v,...", if it is short and on one line.
   if (size < 200 && text.find('\n') == std::string::npos) {
     try {
-      const auto [name, options] = rrb::split_method_spec(text);
-      rrb::method_registry().make(name, options);
-    } catch (const rrb::OptionError&) {
-    } catch (const std::out_of_range&) {
+      rrb::parse_method_spec(text, "fuzz", "method");
+    } catch (const rrb::InputError&) {
     }
   }
   return 0;

@@ -1,6 +1,8 @@
-# Robot models, paths and problem files.
+# Robot models (model/), paths (path/), reading problem files and the catalogue (io/), load measures.
 find_package(OpenSSL REQUIRED)
-add_library(rrb_problems planar_chain.cpp path.cpp load.cpp json_input.cpp problem.cpp generate.cpp)
+file(GLOB RRB_PROBLEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/path/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+add_library(rrb_problems ${RRB_PROBLEM_SOURCES})
 target_include_directories(rrb_problems PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rrbench>)
 target_link_libraries(rrb_problems PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -1,5 +1,5 @@
-// A problem: a robot, a path, an initial state, a duration and a step, read from a JSON file.
-// The file format is documented in the README ("Problem files").
+// A problem: a robot, a path, an initial state, a duration and a step. Reading one from a file is
+// problems/io/problem_file.hpp; the format is documented in the README ("Problem files").
 #pragma once
 
 #include <memory>
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "problems/path.hpp"
-#include "problems/planar_chain.hpp"
+#include "problems/model/planar_chain.hpp"
+#include "problems/path/path.hpp"
 
 namespace rrb {
 
@@ -27,17 +27,5 @@ struct Problem {
 
 // Tolerance of the start-state check: |f(q0) - X_des(0)| and |J q_dot0 - X_dot_des(0)|.
 inline constexpr double kStartTolerance = 1e-6;
-
-// Parses and checks a problem; every error is an InputError naming `file` and the field.
-Problem parse_problem(const nlohmann::json& content, const std::string& file);
-Problem load_problem_file(const std::string& file);
-
-// The catalogue: problems/catalogue/NAME.json (the folder can be moved with RRB_CATALOGUE_DIR).
-std::string catalogue_dir();
-std::vector<std::string> catalogue_names();
-Problem load_catalogue_problem(const std::string& name);
-
-// Lower-case hex SHA-256 of a byte string.
-std::string sha256_hex(const std::string& bytes);
 
 }  // namespace rrb

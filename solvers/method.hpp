@@ -13,6 +13,8 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string_view>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -74,9 +76,17 @@ class PathMethod {
 
 enum class MethodKind { local, whole_path };
 
+// Which line of work a method comes from, for grouping in reports: the paper's algorithms,
+// Hollerbach and Suh's local torque optimisation and its relatives, and optimisation-based
+// formulations (local or over the whole path). A method says which with
+// `static constexpr MethodFamily kFamily = MethodFamily::...;` (default: other).
+enum class MethodFamily { paper, hollerbach_suh, optimisation, other };
+std::string_view to_string(MethodFamily f);
+
 struct MethodInfo {
   std::string name, summary;
   MethodKind kind = MethodKind::local;
+  MethodFamily family = MethodFamily::other;
   bool exact_tracking = true;  // J q_ddot = b at every stage (false: approximate by design)
   std::vector<OptionDoc> options;
 };
@@ -88,6 +98,17 @@ struct MadeMethod {
   nlohmann::json options;
 };
 
+// A method name the registry does not know.
+class UnknownMethodError : public std::invalid_argument {
+ public:
+  UnknownMethodError(std::string name, std::string known);
+  const std::string& name() const { return name_; }
+  const std::string& known() const { return known_; }  // the registered names, comma-separated
+
+ private:
+  std::string name_, known_;
+};
+
 class MethodRegistry {
  public:
   using Factory = std::function<MadeMethod(const OptionText&)>;
@@ -95,7 +116,7 @@ class MethodRegistry {
   // All methods, sorted by name.
   std::vector<MethodInfo> list() const;
   bool contains(const std::string& name) const;
-  // Throws std::out_of_range for an unknown name and OptionError for a bad option.
+  // Throws UnknownMethodError for an unknown name and OptionError for a bad option.
   MadeMethod make(const std::string& name, const OptionText& options) const;
 
  private:
@@ -123,7 +144,10 @@ struct MethodRegistration {
     // A method that tracks only approximately says so with `static constexpr bool kExactTracking = false;`.
     bool exact = true;
     if constexpr (requires { M::kExactTracking; }) exact = M::kExactTracking;
-    method_registry().add({name, summary, whole_path ? MethodKind::whole_path : MethodKind::local, exact, binder.docs()},
+    MethodFamily family = MethodFamily::other;
+    if constexpr (requires { M::kFamily; }) family = M::kFamily;
+    method_registry().add({name, summary, whole_path ? MethodKind::whole_path : MethodKind::local, family, exact,
+                           binder.docs()},
                           [](const OptionText& text) {
                             const O o = binder.parse(text);
                             MadeMethod made;

@@ -5,6 +5,21 @@
 
 namespace rrb {
 
+std::string_view to_string(MethodFamily f) {
+  switch (f) {
+    case MethodFamily::paper: return "paper";
+    case MethodFamily::hollerbach_suh: return "hollerbach-suh";
+    case MethodFamily::optimisation: return "optimisation";
+    case MethodFamily::other: return "other";
+  }
+  return "other";
+}
+
+UnknownMethodError::UnknownMethodError(std::string name, std::string known)
+    : std::invalid_argument("unknown method \"" + name + "\" (known: " + known + ")"),
+      name_(std::move(name)),
+      known_(std::move(known)) {}
+
 void MethodRegistry::add(MethodInfo info, Factory make) {
   if (contains(info.name)) throw std::logic_error("method registered twice: " + info.name);
   entries_.push_back({std::move(info), std::move(make)});
@@ -26,7 +41,7 @@ MadeMethod MethodRegistry::make(const std::string& name, const OptionText& optio
     if (e.info.name == name) return e.make(options);
   std::string list;
   for (const auto& m : this->list()) list += (list.empty() ? "" : ", ") + m.name;
-  throw std::out_of_range("unknown method \"" + name + "\" (known: " + list + ")");
+  throw UnknownMethodError(name, list);
 }
 
 MethodRegistry& method_registry() {

@@ -3,8 +3,8 @@
 // model is evaluated once however many methods' pieces use it.
 #pragma once
 
-#include "problems/path.hpp"
-#include "problems/planar_chain.hpp"
+#include "problems/path/path.hpp"
+#include "problems/model/planar_chain.hpp"
 #include "problems/problem.hpp"
 
 namespace rrb {

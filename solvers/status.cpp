@@ -12,14 +12,27 @@ std::string_view to_string(Status s) {
     case Status::infeasible: return "infeasible";
     case Status::solver_error: return "solver_error";
     case Status::time_limit: return "time_limit";
+    case Status::crash: return "crash";
   }
   return "unknown";
 }
 
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+namespace {
+constexpr Status kAll[] = {Status::ok,           Status::not_converged, Status::singular, Status::infeasible,
+                           Status::solver_error, Status::time_limit,    Status::crash};
 }
+
+std::optional<Status> status_from_string(std::string_view name) {
+  for (Status s : kAll)
+    if (to_string(s) == name) return s;
+  return std::nullopt;
+}
+
+std::string status_names() {
+  std::string r;
+  for (Status s : kAll) r += (r.empty() ? "" : ", ") + std::string(to_string(s));
+  return r;
+}
+
 
 }  // namespace rrb

@@ -2,8 +2,11 @@
 // and never a NaN in the results.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
+
+#include "problems/io/text.hpp"
 
 namespace rrb {
 
@@ -13,13 +16,16 @@ enum class Status {
   singular,       // a linear system was singular to the method's threshold (kinematic or dynamic)
   infeasible,     // the method's constraints cannot be met at this state
   solver_error,   // an optimiser failed, or a step produced a non-finite value
-  time_limit      // the run's wall-clock limit was reached
+  time_limit,     // the run's wall-clock limit was reached
+  crash           // the run's process died (a signal, or it exited without a result): a suite cell
 };
 
 std::string_view to_string(Status s);
+// The status of a name as to_string writes it; nullopt for any other text.
+std::optional<Status> status_from_string(std::string_view name);
+// Every status name, for messages ("ok, not_converged, ...").
+std::string status_names();
 
-// A number for a message, in %.6g form ("1.5e-09", "0.447214").
-std::string format_number(double v);
 
 struct StepResult {
   Status status = Status::ok;

@@ -28,10 +28,11 @@
 #include <Eigen/QR>
 #include <random>
 
-#include "bench/rollout.hpp"
-#include "problems/generate.hpp"
-#include "problems/load.hpp"
-#include "solvers/linalg.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/run/rollout.hpp"
+#include "problems/io/generate.hpp"
+#include "problems/load_measures.hpp"
+#include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "random_states.hpp"
-#include "problems/problem.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 

@@ -14,10 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "bench/rollout.hpp"
-#include "bench/runner.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/run/rollout.hpp"
+#include "bench/run/runner.hpp"
+#include "bench/record/results_io.hpp"
 #include "solvers/method.hpp"
-#include "solvers/transcription.hpp"
+#include "solvers/kernels/transcription.hpp"
 
 namespace rrb {
 namespace {
@@ -26,7 +28,7 @@ using Eigen::Vector3d;
 
 // A run through the runner, as `rrbench run` does it; returns the JSON record.
 nlohmann::json run(const Problem& p, const std::string& method, const OptionText& options = {}) {
-  return execute_run(p, MethodSpec{method, method, options}, RolloutOptions{});
+  return run_to_json(execute_run(p, MethodSpec{method, method, options}, RolloutOptions{}));
 }
 double peak_of(const nlohmann::json& r) { return r.at("summary").at("tau_norm_peak").get<double>(); }
 
@@ -393,8 +395,10 @@ TEST(InfGlobalAnalytic, TwoLinkArmOnACircleAtConstantRate) {
   ASSERT_LT((end_effector(p.robot, p.q0, ws) - p.path->eval(0.0).x).norm(), 1e-12);
   // Through the runner, N = 20, initialised from hs-min-torque-range's rollout (J is square here,
   // so every exact local method gives the same trajectory).
-  const nlohmann::json res = execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "20"}}},
-                                         RolloutOptions{.record_series = true});
+  const nlohmann::json res = run_to_json(
+      execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "20"}}},
+                  RolloutOptions{.record_series = true}),
+      /*inline_series=*/true);
   ASSERT_EQ(res.at("status"), "ok") << res.at("message");
   std::cout << std::setprecision(12) << "2R circle: peak " << peak_of(res) << ", analytic " << expected << "\n"
             << std::setprecision(6);
@@ -456,8 +460,10 @@ TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
 
   // Through the runner with the default init. (Measured: hs-min-torque-range's self-motion falls
   // under gravity and diverges, whiplash, so the method falls back to hs-pinv, which holds still.)
-  const nlohmann::json r = execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "40"}}},
-                                       RolloutOptions{.record_series = true});
+  const nlohmann::json r = run_to_json(
+      execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "40"}}},
+                  RolloutOptions{.record_series = true}),
+      /*inline_series=*/true);
   ASSERT_EQ(r.at("status"), "ok") << r.at("message");
   if (r.at("counters").at("init") != "hs-min-torque-range") {
     ASSERT_EQ(r.at("events").size(), 1u);

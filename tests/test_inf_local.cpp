@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "random_states.hpp"
-#include "problems/problem.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
-#include "solvers/nlopt_adapter.hpp"
+#include "solvers/backends/nlopt_adapter.hpp"
 #include "solvers/stage.hpp"
 
 namespace rrb {

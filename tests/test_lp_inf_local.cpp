@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/rollout.hpp"
+#include "bench/run/rollout.hpp"
 #include "random_states.hpp"
-#include "problems/problem.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 

@@ -5,7 +5,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "bench/rollout.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/run/rollout.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {

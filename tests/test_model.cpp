@@ -1,7 +1,7 @@
 // Unit tests of the planar-chain model (problems/planar_chain.*) against independent references:
 // finite differences of the kinematics and energies, the Lagrangian (Christoffel) form of the
 // equations of motion, an energy balance along a simulated motion and the textbook two-link arm.
-#include "problems/planar_chain.hpp"
+#include "problems/model/planar_chain.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Cross-check of the planar-chain dynamics (problems/planar_chain.*) against MuJoCo: the same chain
 // is written as an MJCF model (nested bodies, one z hinge per body) and MuJoCo's joint-space
 // inertia (CRBA) and bias forces (RNE) are compared with rrb::mass_matrix and rrb::bias_forces.
-#include "problems/planar_chain.hpp"
+#include "problems/model/planar_chain.hpp"
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>

@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <random>
 
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {

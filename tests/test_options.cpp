@@ -90,7 +90,7 @@ TEST(Options, SplitMethodSpec) {
 TEST(Registry, MethodsByNameWithDocumentedDefaults) {
   const auto& reg = method_registry();
   ASSERT_TRUE(reg.contains("hs-pinv"));
-  EXPECT_THROW(reg.make("no-such-method", {}), std::out_of_range);
+  EXPECT_THROW(reg.make("no-such-method", {}), UnknownMethodError);
   EXPECT_THROW(reg.make("hs-pinv", {{"bogus", "1"}}), OptionError);
   EXPECT_THROW(reg.make("hs-pinv", {{"min_rcond", "2"}}), OptionError);
   const MadeMethod m = reg.make("hs-pinv", {{"min_rcond", "1e-7"}});

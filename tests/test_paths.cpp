@@ -6,7 +6,7 @@
 #include <memory>
 #include <numbers>
 
-#include "problems/path.hpp"
+#include "problems/path/path.hpp"
 
 namespace rrb {
 namespace {

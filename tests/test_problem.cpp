@@ -7,8 +7,8 @@
 #include <fstream>
 #include <numbers>
 
-#include "problems/json_input.hpp"
-#include "problems/problem.hpp"
+#include "problems/io/json_input.hpp"
+#include "problems/io/problem_file.hpp"
 
 namespace rrb {
 namespace {
@@ -161,13 +161,13 @@ TEST(Problem, UnreadableAndTruncatedFiles) {
     std::ofstream(truncated) << issue_example().dump().substr(0, 120);
   }
   try {
-    load_problem_file(truncated);
+    read_problem_file(truncated);
     ADD_FAILURE() << "truncated file accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), truncated);
     EXPECT_NE(std::string(e.what()).find("valid JSON"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(load_problem_file((dir / "missing.json").string()), InputError);
+  EXPECT_THROW(read_problem_file((dir / "missing.json").string()), InputError);
   EXPECT_THROW(load_catalogue_problem("no-such-problem"), InputError);
   std::filesystem::remove_all(dir);
 }

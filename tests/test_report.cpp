@@ -17,9 +17,10 @@
 #include <set>
 #include <sstream>
 
-#include "bench/report.hpp"
-#include "bench/results.hpp"
-#include "bench/runner.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/report/report.hpp"
+#include "bench/record/results_io.hpp"
+#include "bench/run/runner.hpp"
 
 namespace rrb {
 namespace {

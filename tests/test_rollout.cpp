@@ -7,8 +7,9 @@
 #include <cmath>
 #include <random>
 
-#include "bench/results.hpp"
-#include "bench/rollout.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/record/results_io.hpp"
+#include "bench/run/rollout.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -85,14 +86,14 @@ TEST(Rollout, StretchedArmIsSingularWithTimeAndFiniteResults) {
   const RunRecord r = run(p, "hs-pinv");
   EXPECT_EQ(r.status, Status::singular) << r.message << " after " << r.summary.steps << " steps";
   EXPECT_NE(r.message.find("t = "), std::string::npos);
-  const nlohmann::json out = run_to_json(p, "hs-pinv", nlohmann::json::object(), r, 1);
+  const nlohmann::json out = run_to_json(r);
   EXPECT_EQ(out.dump().find("null"), std::string::npos) << "a NaN reached the results";
   EXPECT_GT(r.summary.steps, 0);
   EXPECT_LT(r.summary.steps, 1000);
   // With the threshold far too low the integration diverges first: still a status, still finite.
   const RunRecord d = run(p, "hs-pinv", {}, {{"min_rcond", "1e-9"}});
   EXPECT_NE(d.status, Status::ok);
-  EXPECT_EQ(run_to_json(p, "hs-pinv", nlohmann::json::object(), d, 1).dump().find("null"), std::string::npos)
+  EXPECT_EQ(run_to_json(d).dump().find("null"), std::string::npos)
       << d.message;
 }
 

@@ -6,9 +6,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "bench/start_optimiser.hpp"
-#include "problems/json_input.hpp"
-#include "problems/load.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/run/start_optimiser.hpp"
+#include "problems/io/json_input.hpp"
+#include "problems/load_measures.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {

@@ -15,8 +15,10 @@
 #include <sstream>
 #include <thread>
 
-#include "bench/suite_run.hpp"
-#include "problems/json_input.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/record/results_io.hpp"
+#include "bench/suite/suite_run.hpp"
+#include "problems/io/json_input.hpp"
 #include "run_rrbench.hpp"
 #include "solvers/method.hpp"
 
@@ -170,7 +172,8 @@ TEST_F(SuiteTest, CrashAndOverrunBecomeStatusesAndTheSuiteGoesOn) {
   o.log = &log;
   const SuiteOutcome out = run_suite(load_suite(write("f.json", suite).string()), o);
   ASSERT_EQ(out.ran, 3u) << log.str();
-  const auto& runs = out.document["runs"];
+  const nlohmann::json doc = document_to_json(out.document);
+  const auto& runs = doc["runs"];
   ASSERT_EQ(runs.size(), 3u);
   EXPECT_EQ(runs[0]["status"], "crash");
   // The signal that ended it: SIGSEGV, or SIGABRT under AddressSanitizer, which catches the SEGV
@@ -192,7 +195,7 @@ TEST_F(SuiteTest, CrashAndOverrunBecomeStatusesAndTheSuiteGoesOn) {
   const SuiteOutcome retried = run_suite(load_suite((dir_ / "f.json").string()), o);
   EXPECT_EQ(retried.ran, 2u);
   EXPECT_EQ(retried.reused, 1u);
-  EXPECT_EQ(measured(retried.document["runs"][2]), measured(runs[2]));
+  EXPECT_EQ(measured(document_to_json(retried.document)["runs"][2]), measured(runs[2]));
 }
 
 TEST_F(SuiteTest, AResultsFileBeingWrittenByAnotherSuiteIsRefused) {
@@ -267,7 +270,8 @@ TEST_F(SuiteTest, ParallelJobsGiveTheSameResultsMarkedNotComparable) {
   serial.log = &log;
   SuiteRunOptions parallel = serial;
   parallel.jobs = 3;
-  const auto a = run_suite(s, serial).document["runs"], b = run_suite(s, parallel).document["runs"];
+  const auto a = document_to_json(run_suite(s, serial).document)["runs"],
+             b = document_to_json(run_suite(s, parallel).document)["runs"];
   ASSERT_EQ(a.size(), 6u);
   ASSERT_EQ(b.size(), 6u);
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -294,9 +298,9 @@ TEST_F(SuiteTest, ShardsMergeIntoTheWholeSuite) {
   }
   SuiteRunOptions whole;
   whole.log = &log;
-  const auto all = run_suite(s, whole).document["runs"];
+  const auto all = document_to_json(run_suite(s, whole).document)["runs"];
   files.push_back(files[0]);  // a shard given twice: its cells are kept once
-  const nlohmann::json merged = merge_results(files);
+  const nlohmann::json merged = document_to_json(merge_results(files));
   ASSERT_EQ(merged["runs"].size(), all.size());
   EXPECT_EQ(merged["duplicates_dropped"], 2);
   for (std::size_t i = 0; i < all.size(); ++i) {

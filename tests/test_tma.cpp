@@ -4,7 +4,8 @@
 
 #include <cmath>
 
-#include "bench/rollout.hpp"
+#include "problems/io/problem_file.hpp"
+#include "bench/run/rollout.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {

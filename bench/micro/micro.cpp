@@ -29,9 +29,9 @@
 #include <string>
 #include <vector>
 
-#include "bench/rollout.hpp"
-#include "problems/generate.hpp"
-#include "problems/load.hpp"
+#include "bench/run/runner.hpp"
+#include "problems/io/generate.hpp"
+#include "problems/load_measures.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -55,11 +55,9 @@ const Case& case_for(int n) {
   if (c) return *c;
   c = std::make_unique<Case>(Case{generate_chain(n), {}, {}, {}, 0.0, 0.0, 0});
   const Problem& p = c->p;
-  MadeMethod m = method_registry().make("hs-pinv", {});
-  m.method->reset(p);
   RolloutOptions o;
   o.record_series = true;
-  const RunRecord r = rollout(p, *m.method, o);
+  const RunRecord r = run_local(p, MethodSpec{"hs-pinv", "hs-pinv", {}}, o);
   Eigen::Index k = 0;
   for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(r.series.t.size()) - 1; ++j) {
     if (r.series.t[static_cast<std::size_t>(j)] > kLatestT) break;

@@ -1,0 +1,375 @@
+#include "bench/record/results_io.hpp"
+
+#include <filesystem>
+#include <limits>
+
+#include "bench/record/atomic_file.hpp"
+#include "bench/record/provenance.hpp"
+#include "problems/io/problem_file.hpp"
+
+namespace rrb {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kMaxInt = std::numeric_limits<int>::max();
+
+json matrix_columns(const Eigen::MatrixXd& m) {
+  json a = json::array();
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    json col = json::array();
+    for (Eigen::Index r = 0; r < m.rows(); ++r) col.push_back(m(r, c));
+    a.push_back(std::move(col));
+  }
+  return a;
+}
+
+// An array of `nodes` columns of `rows` finite numbers each (rows < 0: any one length).
+Eigen::MatrixXd matrix_from_columns(const JsonField& f, std::size_t nodes, int rows) {
+  if (!f.json().is_array() || f.size() != nodes)
+    f.fail("an array of " + std::to_string(nodes) + " columns (one per node)");
+  Eigen::MatrixXd m;
+  for (std::size_t c = 0; c < nodes; ++c) {
+    const JsonField col = f.at(c);
+    const Eigen::VectorXd v = col.vector(rows);
+    if (c == 0) {
+      rows = static_cast<int>(v.size());
+      m.resize(rows, static_cast<Eigen::Index>(nodes));
+    }
+    m.col(static_cast<Eigen::Index>(c)) = v;
+  }
+  return m;
+}
+
+std::vector<double> numbers_of_length(const JsonField& f, std::size_t nodes) {
+  if (!f.json().is_array() || f.size() != nodes) f.fail("an array of " + std::to_string(nodes) + " numbers");
+  std::vector<double> v;
+  v.reserve(nodes);
+  for (std::size_t i = 0; i < nodes; ++i) v.push_back(f.at(i).number());
+  return v;
+}
+
+json summary_to_json(const RunSummary& s) {
+  return {{"eps_mean", s.eps_mean},
+          {"eps_max", s.eps_max},
+          {"beta_mean", s.beta_mean},
+          {"beta_max", s.beta_max},
+          {"tau_norm_peak", s.tau_norm_peak},
+          {"path_error_max", s.path_error_max},
+          {"path_error_rms", s.path_error_rms},
+          {"steps", s.steps},
+          {"nodes", s.nodes},
+          {"limit_violations", s.limit_violations},
+          {"time_per_step_us",
+           {{"median", s.time_per_step.median_us}, {"p95", s.time_per_step.p95_us}, {"max", s.time_per_step.max_us}}},
+          {"runner_overhead_per_step_us", s.runner_overhead_per_step_us},
+          {"setup_s", s.setup_s},
+          {"time_per_path_s", s.time_per_path_s},
+          {"time_total_s", s.time_total_s}};
+}
+
+RunSummary summary_from_json(const JsonField& f) {
+  if (!f.json().is_object()) f.fail("a summary object");
+  RunSummary s;
+  s.eps_mean = f.at("eps_mean").number();
+  s.eps_max = f.at("eps_max").number();
+  s.beta_mean = f.at("beta_mean").number();
+  s.beta_max = f.at("beta_max").number();
+  s.tau_norm_peak = f.at("tau_norm_peak").number();
+  s.path_error_max = f.at("path_error_max").number();
+  s.path_error_rms = f.at("path_error_rms").number();
+  s.steps = f.at("steps").integer(0, kMaxInt);
+  s.nodes = f.at("nodes").integer(0, kMaxInt);
+  s.limit_violations = f.at("limit_violations").integer(0, kMaxInt);
+  const JsonField t = f.at("time_per_step_us");
+  s.time_per_step.median_us = t.at("median").number();
+  s.time_per_step.p95_us = t.at("p95").number();
+  s.time_per_step.max_us = t.at("max").number();
+  s.runner_overhead_per_step_us = f.at("runner_overhead_per_step_us").number();
+  s.setup_s = f.at("setup_s").number();
+  s.time_per_path_s = f.at("time_per_path_s").number();
+  s.time_total_s = f.at("time_total_s").number();
+  return s;
+}
+
+RunKind kind_from(const JsonField& f) {
+  const std::string k = f.string();
+  if (k == "local") return RunKind::local;
+  if (k == "whole_path") return RunKind::whole_path;
+  if (k == "unknown") return RunKind::unknown;
+  f.fail("\"local\", \"whole_path\" or \"unknown\"");
+}
+
+std::string key_of(const JsonField& f) {
+  const std::string k = f.string();
+  if (!is_sha256_hex(k)) f.fail("a SHA-256 key (64 lower-case hex digits)");
+  return k;
+}
+
+// The identity a run's stored series is named by when it is not a suite cell's.
+std::string identity_hash(const RunRecord& r) {
+  return sha256_hex(json{{"problem_sha256", r.problem_sha256},
+                         {"problem", r.problem},
+                         {"method", r.method},
+                         {"label", r.label},
+                         {"options", r.options},
+                         {"repeat", r.repeat},
+                         {"program_version", r.program_version}}
+                        .dump());
+}
+
+fs::path series_path(const std::string& results_file, const std::string& id) {
+  return fs::path(series_folder(results_file)) / (id + ".json");
+}
+
+}  // namespace
+
+std::string_view to_string(RunKind k) {
+  switch (k) {
+    case RunKind::local: return "local";
+    case RunKind::whole_path: return "whole_path";
+    case RunKind::unknown: return "unknown";
+  }
+  return "unknown";
+}
+
+bool is_sha256_hex(const std::string& s) {
+  if (s.size() != 64) return false;
+  for (char c : s)
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  return true;
+}
+
+json series_to_json(const Series& ser) {
+  json x = matrix_columns(ser.x);
+  return {{"t", ser.t},
+          {"q", matrix_columns(ser.q)},
+          {"qd", matrix_columns(ser.qd)},
+          {"qdd", matrix_columns(ser.qdd)},
+          {"tau", matrix_columns(ser.tau)},
+          {"tau_norm", matrix_columns(ser.tau_norm)},
+          {"eps", ser.eps},
+          {"beta", ser.beta},
+          {"x", x},
+          {"path_error", ser.path_error}};
+}
+
+Series series_from_json(const JsonField& f, int dof) {
+  if (!f.json().is_object()) f.fail("a series object");
+  f.only_keys({"t", "q", "qd", "qdd", "tau", "tau_norm", "eps", "beta", "x", "path_error"});
+  Series s;
+  const JsonField t = f.at("t");
+  if (!t.json().is_array() || t.size() == 0) t.fail("a non-empty array of node times");
+  const std::size_t nodes = t.size();
+  s.t = numbers_of_length(t, nodes);
+  s.eps = numbers_of_length(f.at("eps"), nodes);
+  s.beta = numbers_of_length(f.at("beta"), nodes);
+  s.path_error = numbers_of_length(f.at("path_error"), nodes);
+  const int n = dof > 0 ? dof : -1;
+  s.q = matrix_from_columns(f.at("q"), nodes, n);
+  const int rows = static_cast<int>(s.q.rows());
+  s.qd = matrix_from_columns(f.at("qd"), nodes, rows);
+  s.qdd = matrix_from_columns(f.at("qdd"), nodes, rows);
+  s.tau = matrix_from_columns(f.at("tau"), nodes, rows);
+  s.tau_norm = matrix_from_columns(f.at("tau_norm"), nodes, rows);
+  s.x = matrix_from_columns(f.at("x"), nodes, -1);
+  return s;
+}
+
+json run_to_json(const RunRecord& r, bool inline_series) {
+  json j = {{"problem", r.problem},
+            {"problem_sha256", r.problem_sha256},
+            {"dof", r.dof},
+            {"method", r.method},
+            {"label", r.label},
+            {"kind", std::string(to_string(r.kind))},
+            {"options", r.options},
+            {"repeat", r.repeat},
+            {"status", std::string(to_string(r.status))},
+            {"message", r.message}};
+  if (r.measured) j["summary"] = summary_to_json(r.summary);
+  j["counters"] = r.counters;
+  j["events"] = json::array();
+  for (const Event& e : r.events) j["events"].push_back({{"t", e.t}, {"type", e.type}, {"data", e.data}});
+  if (!r.start_optimisation.is_null()) j["start_optimisation"] = r.start_optimisation;
+  if (r.cell)
+    j["cell"] = {{"key", r.cell->key},
+                 {"suite", r.cell->suite},
+                 {"index", r.cell->index},
+                 {"series", r.cell->series},
+                 {"time_limit_s", r.cell->time_limit_s}};
+  if (!r.program_version.empty()) j["program_version"] = r.program_version;
+  if (!r.provenance.is_null()) j["provenance"] = r.provenance;
+  if (r.cell) {
+    j["wall_s"] = r.wall_s;
+    j["jobs"] = r.jobs;
+    j["timing_comparable"] = r.timing_comparable;
+  }
+  if (!r.series_id.empty()) j["series_id"] = r.series_id;
+  if (inline_series && !r.series.empty()) j["series"] = series_to_json(r.series);
+  return j;
+}
+
+RunRecord run_from_json(const JsonField& f, int schema_version) {
+  if (!f.json().is_object()) f.fail("a run object");
+  RunRecord r;
+  r.problem = f.at("problem").string();
+  if (auto v = f.find("problem_sha256")) r.problem_sha256 = v->string();
+  if (auto v = f.find("dof")) r.dof = v->integer(0, 100000);
+  const char* method_key = schema_version >= 2 ? "method" : "solver";
+  r.method = f.at(method_key).string();
+  if (r.method.empty()) f.at(method_key).fail("a method name");
+  r.label = f.has("label") ? f.at("label").string() : r.method;
+  if (auto v = f.find("kind")) r.kind = kind_from(*v);
+  if (auto v = f.find("options")) {
+    if (!v->json().is_object()) v->fail("an object of option values");
+    r.options = v->json();
+  }
+  if (auto v = f.find("repeat")) r.repeat = v->integer(1, 1000000);
+  const JsonField status = f.at("status");
+  const auto st = status_from_string(status.string());
+  if (!st) status.fail("a status (one of " + status_names() + ")");
+  r.status = *st;
+  if (auto v = f.find("message")) r.message = v->string();
+  if (auto v = f.find("summary")) {
+    r.summary = summary_from_json(*v);
+    r.measured = true;
+  } else {
+    r.measured = false;
+    if (r.status == Status::ok) f.fail("an ok run with a summary", "an ok run without one");
+  }
+  if (auto v = f.find("counters")) {
+    if (!v->json().is_object()) v->fail("an object of counters");
+    r.counters = v->json();
+  }
+  if (auto v = f.find("events")) {
+    if (!v->json().is_array()) v->fail("an array of events");
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const JsonField e = v->at(i);
+      Event ev;
+      ev.t = e.at("t").number();
+      ev.type = e.at("type").string();
+      if (auto d = e.find("data")) ev.data = d->json();
+      r.events.push_back(std::move(ev));
+    }
+  }
+  if (auto v = f.find("start_optimisation")) {
+    if (!v->json().is_object()) v->fail("an object");
+    r.start_optimisation = v->json();
+  }
+  if (auto c = f.find("cell")) {
+    if (!c->json().is_object()) c->fail("a cell object {\"key\", \"index\", ...}");
+    CellInfo cell;
+    cell.key = key_of(c->at("key"));
+    cell.index = static_cast<std::size_t>(c->at("index").integer(0, kMaxInt));
+    if (auto v = c->find("suite")) cell.suite = v->string();
+    if (auto v = c->find("series")) cell.series = v->boolean();
+    if (auto v = c->find("time_limit_s")) cell.time_limit_s = v->non_negative();
+    r.cell = std::move(cell);
+  }
+  if (auto v = f.find("program_version")) r.program_version = v->string();
+  if (auto v = f.find("provenance")) {
+    if (!v->json().is_object()) v->fail("a provenance object");
+    r.provenance = v->json();
+  }
+  if (auto v = f.find("wall_s")) r.wall_s = v->non_negative();
+  if (auto v = f.find("jobs")) r.jobs = v->integer(1, 100000);
+  if (auto v = f.find("timing_comparable")) r.timing_comparable = v->boolean();
+  if (auto v = f.find("series_id")) r.series_id = key_of(*v);
+  if (auto v = f.find("series")) r.series = series_from_json(*v, r.dof);
+  return r;
+}
+
+ResultsDocument new_document(std::vector<RunRecord> runs) {
+  ResultsDocument d;
+  d.schema_version = kSchemaVersion;
+  d.provenance = provenance();
+  d.runs = std::move(runs);
+  return d;
+}
+
+json document_to_json(const ResultsDocument& doc) {
+  json j = {{"schema_version", kSchemaVersion}, {"provenance", doc.provenance}, {"runs", json::array()}};
+  for (const RunRecord& r : doc.runs) j["runs"].push_back(run_to_json(r));
+  if (!doc.suite.is_null()) j["suite"] = doc.suite;
+  if (doc.jobs > 0) j["jobs"] = doc.jobs;
+  if (!doc.merged_from.is_null()) {
+    j["merged_from"] = doc.merged_from;
+    j["duplicates_dropped"] = doc.duplicates_dropped;
+  }
+  return j;
+}
+
+ResultsDocument document_from_json(const json& doc, const std::string& file) {
+  const JsonField root(doc, file);
+  if (!doc.is_object() || !doc.contains("runs") || !doc["runs"].is_array())
+    root.fail("a results document {\"schema_version\", \"provenance\", \"runs\": [...]}");
+  ResultsDocument d;
+  d.schema_version = root.at("schema_version").integer(kOldestSchemaVersion, kSchemaVersion);
+  if (auto p = root.find("provenance")) {
+    if (!p->json().is_object()) p->fail("a provenance object");
+    d.provenance = p->json();
+  }
+  const JsonField runs = root.at("runs");
+  for (std::size_t i = 0; i < runs.size(); ++i) d.runs.push_back(run_from_json(runs.at(i), d.schema_version));
+  if (auto s = root.find("suite")) {
+    if (!s->json().is_object()) s->fail("a suite object");
+    d.suite = s->json();
+  }
+  if (auto j = root.find("jobs")) d.jobs = j->integer(1, 100000);
+  if (auto m = root.find("merged_from")) d.merged_from = m->json();
+  if (auto m = root.find("duplicates_dropped")) d.duplicates_dropped = static_cast<std::size_t>(m->integer(0, kMaxInt));
+  return d;
+}
+
+ResultsDocument read_results_file(const std::string& file, bool with_series) {
+  ResultsDocument d = document_from_json(read_json_file(file), file);
+  if (with_series)
+    for (RunRecord& r : d.runs) {
+      if (r.series_id.empty() || !r.series.empty()) continue;
+      const fs::path p = series_path(file, r.series_id);
+      std::error_code ec;
+      if (!fs::is_regular_file(p, ec)) continue;
+      const std::string sfile = p.string();
+      const json s = read_json_file(sfile);
+      r.series = series_from_json(JsonField(s, sfile), r.dof);
+    }
+  return d;
+}
+
+void write_results_file(const std::string& file, const ResultsDocument& doc) {
+  write_file_atomically(file, document_to_json(doc).dump(1) + "\n");
+}
+
+std::string series_folder(const std::string& results_file) {
+  fs::path p(results_file);
+  const std::string stem = p.extension() == ".json" ? p.stem().string() : p.filename().string();
+  return (p.parent_path() / (stem + ".series")).string();
+}
+
+void store_series(const std::string& results_file, RunRecord& r) {
+  if (r.series.empty()) return;
+  const std::string id = r.cell ? r.cell->key : identity_hash(r);
+  const fs::path folder = series_folder(results_file);
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw std::runtime_error(folder.string() + ": cannot create the series folder: " + ec.message());
+  write_file_atomically(series_path(results_file, id).string(), series_to_json(r.series).dump() + "\n");
+  r.series_id = id;
+  r.series = Series{};
+}
+
+void copy_series(const std::string& from_results_file, const std::string& to_results_file, const RunRecord& r) {
+  if (r.series_id.empty()) return;
+  const fs::path from = series_path(from_results_file, r.series_id);
+  std::error_code ec;
+  if (!fs::is_regular_file(from, ec)) return;  // not there: the merged run names a series nobody has
+  const std::string sfile = from.string();
+  const json s = read_json_file(sfile);
+  const Series checked = series_from_json(JsonField(s, sfile), r.dof);
+  fs::create_directories(series_folder(to_results_file), ec);
+  write_file_atomically(series_path(to_results_file, r.series_id).string(), series_to_json(checked).dump() + "\n");
+}
+
+}  // namespace rrb

@@ -1,0 +1,34 @@
+#include "bench/record/table.hpp"
+
+#include <sstream>
+
+#include "problems/io/text.hpp"
+
+namespace rrb {
+namespace {
+
+std::string cell(double v, int precision = 4) { return format_number(v, precision); }
+
+}  // namespace
+
+std::string markdown_table(const std::vector<RunRecord>& runs) {
+  std::ostringstream o;
+  o << "| problem | method | status | eps mean | beta mean | peak abs(tau') | limit viol. | path err max (m) "
+       "| us/step median | us/step p95 | run (s) |\n"
+    << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const RunRecord& r : runs) {
+    o << "| " << r.problem << " | " << (r.label.empty() ? r.method : r.label)
+      << (r.kind == RunKind::whole_path ? " (whole path)" : "") << " | " << to_string(r.status) << " | ";
+    if (!r.measured) {  // a suite cell that crashed or was killed measured nothing
+      o << "- | - | - | - | - | - | - | - |\n";
+      continue;
+    }
+    const RunSummary& s = r.summary;
+    o << cell(s.eps_mean) << " | " << cell(s.beta_mean) << " | " << cell(s.tau_norm_peak) << " | "
+      << s.limit_violations << " | " << cell(s.path_error_max, 3) << " | " << cell(s.time_per_step.median_us, 3)
+      << " | " << cell(s.time_per_step.p95_us, 3) << " | " << cell(s.time_total_s, 3) << " |\n";
+  }
+  return o.str();
+}
+
+}  // namespace rrb

@@ -1,0 +1,250 @@
+#include "problems/io/problem_file.hpp"
+
+#include <openssl/evp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+
+#include "problems/io/json_input.hpp"
+#include "problems/io/text.hpp"
+
+namespace rrb {
+namespace {
+
+constexpr double kTimeTolerance = 1e-9;      // s, for matching segment ends and durations
+constexpr double kContinuityTolerance = 1e-6;  // m and m/s, position and velocity at segment joins
+
+std::string fmt(double v) { return format_number(v, 10); }
+
+std::string fmt(const Eigen::Vector2d& v) { return "(" + fmt(v.x()) + ", " + fmt(v.y()) + ")"; }
+
+PlanarChain parse_robot(const JsonField& r) {
+  r.only_keys({"type", "gravity", "links", "tau_max", "tau_min", "note"});
+  if (const std::string type = r.at("type").string(); type != "planar-chain")
+    r.at("type").fail("\"planar-chain\"");
+  PlanarChain c;
+  if (const auto g = r.find("gravity")) c.gravity = g->vector(2);
+  const JsonField links = r.at("links");
+  if (links.size() < 2) links.fail("an array of at least 2 links (a redundant planar arm)");
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const JsonField l = links.at(i);
+    l.only_keys({"mass", "length", "com", "inertia"});
+    Link link;
+    link.mass = l.at("mass").positive();
+    link.length = l.at("length").positive();
+    link.com = l.at("com").number();
+    link.inertia = l.at("inertia").non_negative();
+    c.links.push_back(link);
+  }
+  const int n = c.dof();
+  const JsonField tmax = r.at("tau_max");
+  c.tau_max = tmax.vector(n);
+  for (int i = 0; i < n; ++i) tmax.at(static_cast<std::size_t>(i)).positive();
+  if (const auto tmin = r.find("tau_min")) {
+    c.tau_min = tmin->vector(n);
+    for (int i = 0; i < n; ++i)
+      if (!(c.tau_min[i] < 0.0)) tmin->at(static_cast<std::size_t>(i)).fail("a negative number");
+  } else {
+    c.tau_min = -c.tau_max;
+  }
+  return c;
+}
+
+TimeLaw parse_time_law(const JsonField& f) {
+  const std::string s = f.string();
+  if (s == "quintic") return TimeLaw::quintic;
+  if (s == "bang-bang") return TimeLaw::bang_bang;
+  f.fail("\"quintic\" or \"bang-bang\"");
+}
+
+// Times of a line or circle: "t0" (default 0) and "t1" (default the problem's duration).
+std::pair<double, double> parse_span(const JsonField& p, double duration) {
+  const double t0 = p.has("t0") ? p.at("t0").number() : 0.0;
+  const double t1 = p.has("t1") ? p.at("t1").number() : duration;
+  if (!(t1 > t0)) (p.has("t1") ? p.at("t1") : p).fail("t1 > t0 = " + fmt(t0), fmt(t1));
+  return {t0, t1};
+}
+
+std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
+  const JsonField type_field = p.at("type");
+  const std::string type = type_field.string();
+  if (type == "piecewise-polynomial") {
+    p.only_keys({"type", "segments", "note"});
+    const JsonField segs = p.at("segments");
+    if (segs.size() == 0) segs.fail("a non-empty array of segments");
+    std::vector<PiecewisePolynomialPath::Segment> v;
+    for (std::size_t k = 0; k < segs.size(); ++k) {
+      const JsonField s = segs.at(k);
+      s.only_keys({"t0", "t1", "x", "y"});
+      PiecewisePolynomialPath::Segment seg{s.at("t0").number(), s.at("t1").number(),
+                                           s.at("x").numbers(), s.at("y").numbers()};
+      if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
+      if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
+        s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) +
+                            " (segments must be contiguous)",
+                        fmt(seg.t0));
+      v.push_back(std::move(seg));
+    }
+    // Position and velocity must be continuous at each join; acceleration may jump.
+    for (std::size_t k = 1; k < v.size(); ++k) {
+      const PiecewisePolynomialPath one({v[k - 1]}), two({v[k]});
+      const PathPoint a = one.eval(v[k].t0, 0), b = two.eval(v[k].t0, 0);
+      if ((a.x - b.x).norm() > kContinuityTolerance)
+        segs.at(k).fail("a position at t0 equal to the previous segment's end " + fmt(a.x),
+                        fmt(b.x));
+      if ((a.xd - b.xd).norm() > kContinuityTolerance)
+        segs.at(k).fail("a velocity at t0 equal to the previous segment's end " + fmt(a.xd),
+                        fmt(b.xd));
+    }
+    return std::make_shared<PiecewisePolynomialPath>(std::move(v));
+  }
+  if (type == "line") {
+    p.only_keys({"type", "start", "end", "law", "t0", "t1", "note"});
+    const auto [t0, t1] = parse_span(p, duration);
+    const TimeLaw law = p.has("law") ? parse_time_law(p.at("law")) : TimeLaw::quintic;
+    return std::make_shared<StraightLinePath>(p.at("start").vector(2), p.at("end").vector(2), law,
+                                              t0, t1);
+  }
+  if (type == "circle") {
+    p.only_keys({"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0",
+                 "t1", "note"});
+    const auto [t0, t1] = parse_span(p, duration);
+    double a0 = 0.0;
+    if (p.has("start_angle_deg") && p.has("start_angle"))
+      p.fail("one of start_angle (rad) and start_angle_deg", "both");
+    if (p.has("start_angle")) a0 = p.at("start_angle").number();
+    if (p.has("start_angle_deg")) a0 = p.at("start_angle_deg").number() * std::numbers::pi / 180.0;
+    TimeLaw law = TimeLaw::quintic;
+    if (const auto l = p.find("law")) {
+      const std::string s = l->string();
+      if (s == "constant") law = TimeLaw::constant;
+      else if (s != "quintic") l->fail("\"quintic\" or \"constant\"");
+    }
+    return std::make_shared<CirclePath>(p.at("centre").vector(2), p.at("radius").positive(), a0,
+                                        p.at("revolutions").number(), t0, t1, law);
+  }
+  type_field.fail("\"piecewise-polynomial\", \"line\" or \"circle\"");
+}
+
+// The path must stay where the arm can reach: within [r_min, r_max] of the base.
+void check_reach(const JsonField& field, const PlanarChain& c, const Path& path, double duration) {
+  double total = 0.0, longest = 0.0;
+  for (const Link& l : c.links) {
+    total += l.length;
+    longest = std::max(longest, l.length);
+  }
+  const double r_min = std::max(0.0, 2.0 * longest - total);
+  constexpr int kSamples = 2000;
+  for (int k = 0; k <= kSamples; ++k) {
+    const double t = duration * k / kSamples;
+    const double r = path.eval(t).x.norm();
+    if (r > total + 1e-12 || r < r_min - 1e-12)
+      field.fail("a path within the arm's reach, " + fmt(r_min) + " <= |X| <= " + fmt(total),
+                 "|X| = " + fmt(r) + " at t = " + fmt(t));
+  }
+}
+
+}  // namespace
+
+std::string sha256_hex(const std::string& bytes) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr);
+  static const char* hex = "0123456789abcdef";
+  std::string r;
+  for (unsigned int i = 0; i < len; ++i) {
+    r += hex[md[i] >> 4];
+    r += hex[md[i] & 15];
+  }
+  return r;
+}
+
+Problem parse_problem(const nlohmann::json& content, const std::string& file) {
+  const JsonField root(content, file);
+  root.only_keys({"name", "description", "robot", "path", "initial", "duration", "dt"});
+  Problem pb;
+  pb.source = file;
+  pb.content = content;
+  pb.sha256 = sha256_hex(content.dump());
+  pb.name = root.at("name").string();
+  if (pb.name.empty()) root.at("name").fail("a non-empty name", "an empty string");
+  if (const auto d = root.find("description")) pb.description = d->string();
+  pb.robot = parse_robot(root.at("robot"));
+  const int n = pb.robot.dof();
+
+  pb.duration = root.at("duration").positive();
+  pb.dt = root.at("dt").positive();
+  if (pb.dt > pb.duration)
+    root.at("dt").fail("a step no longer than the duration " + fmt(pb.duration), fmt(pb.dt));
+
+  const JsonField path_field = root.at("path");
+  pb.path = parse_path(path_field, pb.duration);
+  if (std::abs(pb.path->start_time()) > kTimeTolerance)
+    path_field.fail("a path starting at t = 0", "a start at t = " + fmt(pb.path->start_time()));
+  if (pb.path->end_time() < pb.duration - kTimeTolerance)
+    path_field.fail("a path covering the duration " + fmt(pb.duration),
+                    "an end at t = " + fmt(pb.path->end_time()));
+
+  const JsonField init = root.at("initial");
+  init.only_keys({"q", "q_deg", "qd"});
+  if (init.has("q") == init.has("q_deg"))
+    init.fail("exactly one of q (rad) and q_deg", init.has("q") ? "both" : "neither");
+  pb.q0 = init.has("q") ? init.at("q").vector(n) : init.at("q_deg").vector(n) * (std::numbers::pi / 180.0);
+  pb.qd0 = init.has("qd") ? init.at("qd").vector(n) : VectorXd::Zero(n);
+
+  check_reach(path_field, pb.robot, *pb.path, pb.duration);
+
+  // The start state must lie on the path: f(q0) = X_des(0), J q_dot0 = X_dot_des(0).
+  ChainWorkspace ws(pb.robot);
+  Matrix2Xd J(2, n);
+  Vector2d x0;
+  jacobian(pb.robot, pb.q0, ws, J, &x0);
+  const PathPoint p0 = pb.path->eval(0.0);
+  if ((x0 - p0.x).norm() > kStartTolerance)
+    init.at(init.has("q") ? "q" : "q_deg")
+        .fail("a configuration with f(q0) = X_des(0) = " + fmt(p0.x) + " (to 1e-6 m)",
+              "f(q0) = " + fmt(x0));
+  const Vector2d v0 = J * pb.qd0;
+  if ((v0 - p0.xd).norm() > kStartTolerance)
+    (init.has("qd") ? init.at("qd") : init)
+        .fail("joint rates with J qd0 = X_dot_des(0) = " + fmt(p0.xd) + " (to 1e-6 m/s)",
+              "J qd0 = " + fmt(v0));
+  return pb;
+}
+
+Problem read_problem_file(const std::string& file) { return parse_problem(read_json_file(file), file); }
+
+std::string catalogue_dir() {
+  if (const char* d = std::getenv("RRB_CATALOGUE_DIR"); d && *d) return d;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(RRB_DEFAULT_CATALOGUE_DIR, ec) &&
+      std::filesystem::is_directory(RRB_INSTALLED_CATALOGUE_DIR, ec))
+    return RRB_INSTALLED_CATALOGUE_DIR;
+  return RRB_DEFAULT_CATALOGUE_DIR;
+}
+
+std::vector<std::string> catalogue_names() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(catalogue_dir(), ec))
+    if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Problem load_catalogue_problem(const std::string& name) {
+  const auto names = catalogue_names();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("catalogue " + catalogue_dir(), "", "a problem name (one of " + list + ")",
+                     "\"" + name + "\"");
+  }
+  return read_problem_file((std::filesystem::path(catalogue_dir()) / (name + ".json")).string());
+}
+
+}  // namespace rrb

@@ -1,0 +1,13 @@
+// Numbers as text, the same everywhere a message, a table or a note shows one.
+#pragma once
+
+#include <string>
+
+namespace rrb {
+
+// %.Ng form: "1.5e-09", "0.447214" (significant = 6).
+std::string format_number(double v, int significant = 6);
+// %.Nf form: "0.447" (decimals = 3); "-" for a value that is not finite.
+std::string format_fixed(double v, int decimals = 3);
+
+}  // namespace rrb

@@ -1,0 +1,74 @@
+#include "solvers/kernels/inf_norm_lp.hpp"
+
+namespace rrb {
+
+InfNormLp::InfNormLp(const PlanarChain& chain)
+    : chain_(&chain),
+      n_(chain.dof()),
+      C_(MatrixXd::Zero(2 + 2 * chain.dof(), chain.dof() + 1)),
+      lo_(2 + 2 * chain.dof()),
+      hi_(2 + 2 * chain.dof()),
+      tau_(chain.dof()),
+      tn_(chain.dof()) {}
+
+void InfNormLp::set_stage(const StageData& s) {
+  const int n = n_;
+  constexpr double kInf = 1e20;  // Ipopt's "no bound"
+  C_.block(0, 0, 2, n) = s.J;
+  lo_.head(2) = s.b;
+  hi_.head(2) = s.b;
+  for (int i = 0; i < n; ++i) {
+    C_.block(2 + i, 0, 1, n) = s.M.row(i);
+    C_(2 + i, n) = -chain_->tau_max[i];
+    C_.block(2 + n + i, 0, 1, n) = -s.M.row(i);
+    C_(2 + n + i, n) = chain_->tau_min[i];  // -|tau_min_i|
+    lo_[2 + i] = -kInf;
+    hi_[2 + i] = -s.h[i];
+    lo_[2 + n + i] = -kInf;
+    hi_[2 + n + i] = s.h[i];
+  }
+}
+
+double InfNormLp::peak_of(const StageData& s, const Ref<const VectorXd>& qdd) const {
+  tau_.noalias() = s.M * qdd;
+  tau_ += s.h;
+  normalised_torque(*chain_, tau_, tn_);
+  return tn_.cwiseAbs().maxCoeff();
+}
+
+NlpProblem InfNormLp::as_nlp() const {
+  NlpProblem p;
+  const int nv = n_ + 1, m = 2 + 2 * n_;
+  p.n = nv;
+  p.m = m;
+  p.linear = true;
+  p.x_lo = VectorXd::Constant(nv, -1e20);
+  p.x_hi = VectorXd::Constant(nv, 1e20);
+  p.x_lo[n_] = 0.0;  // t >= 0
+  p.g_lo = VectorXd::Zero(m);
+  p.g_hi = VectorXd::Zero(m);
+  p.x0 = VectorXd::Zero(nv);
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < nv; ++c) p.jacobian_structure.push_back({r, c});
+  const int last = n_;
+  p.f = [last](const VectorXd& x) { return x[last]; };
+  p.grad_f = [last](const VectorXd&, Ref<VectorXd> g) {
+    g.setZero();
+    g[last] = 1.0;
+  };
+  p.g = [this](const VectorXd& x, Ref<VectorXd> g) { g.noalias() = C_ * x; };
+  p.jacobian = [this](const VectorXd&, Ref<VectorXd> v) {
+    // Row-major, as the structure was declared.
+    for (Eigen::Index r = 0, k = 0; r < C_.rows(); ++r)
+      for (Eigen::Index c = 0; c < C_.cols(); ++c) v[k++] = C_(r, c);
+  };
+  return p;
+}
+
+void InfNormLp::set_stage(const StageData& s, NlpProblem& nlp) {
+  set_stage(s);
+  nlp.g_lo = lo_;
+  nlp.g_hi = hi_;
+}
+
+}  // namespace rrb

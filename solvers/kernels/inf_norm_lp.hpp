@@ -1,0 +1,39 @@
+// The local infinity-norm problem as a linear programme, shared by its solvers:
+//   x = (q_ddot, t):  min t  s.t.  J q_ddot = b,
+//                     M_i q_ddot - tau_max_i t <= -h_i,   -M_i q_ddot - |tau_min_i| t <= h_i.
+// The optimum t is the smallest peak |tau'| of any exactly tracking torque at the stage.
+#pragma once
+
+#include "solvers/backends/ipopt_adapter.hpp"
+#include "solvers/stage.hpp"
+
+namespace rrb {
+
+class InfNormLp {
+ public:
+  InfNormLp() = default;
+  explicit InfNormLp(const PlanarChain& chain);
+
+  int dof() const { return n_; }
+  // Constraint rows C ((2 + 2n) x (n + 1)) and bounds lo <= C x <= hi for the stage s.
+  void set_stage(const StageData& s);
+  const MatrixXd& C() const { return C_; }
+  const VectorXd& lo() const { return lo_; }
+  const VectorXd& hi() const { return hi_; }
+  // max_i |tau'_i| for q_ddot at stage s: the smallest feasible t for that q_ddot.
+  double peak_of(const StageData& s, const Ref<const VectorXd>& qdd) const;
+
+  // The LP as an NlpProblem whose callbacks read this object's current stage (keep it alive and
+  // unmoved while the problem is in use); set_stage(s, nlp) refreshes the stage and the bounds.
+  NlpProblem as_nlp() const;
+  void set_stage(const StageData& s, NlpProblem& nlp);
+
+ private:
+  const PlanarChain* chain_ = nullptr;
+  int n_ = 0;
+  MatrixXd C_;
+  VectorXd lo_, hi_;
+  mutable VectorXd tau_, tn_;
+};
+
+}  // namespace rrb

@@ -1,0 +1,726 @@
+#include "solvers/kernels/transcription.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace rrb {
+namespace {
+
+constexpr double kInf = 1e20;  // Ipopt's "no bound"
+
+// Forward-mode dual number with one derivative direction: v + d epsilon, epsilon^2 = 0.
+struct Dual {
+  double v = 0.0, d = 0.0;
+};
+inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
+inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
+inline Dual operator-(Dual a) { return {-a.v, -a.d}; }
+inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.v * b.d + a.d * b.v}; }
+inline Dual operator*(double a, Dual b) { return {a * b.v, a * b.d}; }
+inline Dual& operator+=(Dual& a, Dual b) { return a = a + b; }
+inline Dual cos(Dual a) { return {std::cos(a.v), -std::sin(a.v) * a.d}; }
+inline Dual sin(Dual a) { return {std::sin(a.v), std::cos(a.v) * a.d}; }
+
+// Hyper-dual number (forward over forward) with two directions: v + a e1 + b e2 + ab e1 e2,
+// e1^2 = e2^2 = 0; ab carries the second derivative along (e1, e2).
+struct HDual {
+  double v = 0.0, a = 0.0, b = 0.0, ab = 0.0;
+};
+inline HDual operator+(HDual x, HDual y) { return {x.v + y.v, x.a + y.a, x.b + y.b, x.ab + y.ab}; }
+inline HDual operator-(HDual x, HDual y) { return {x.v - y.v, x.a - y.a, x.b - y.b, x.ab - y.ab}; }
+inline HDual operator-(HDual x) { return {-x.v, -x.a, -x.b, -x.ab}; }
+inline HDual operator*(HDual x, HDual y) {
+  return {x.v * y.v, x.v * y.a + x.a * y.v, x.v * y.b + x.b * y.v, x.v * y.ab + x.a * y.b + x.b * y.a + x.ab * y.v};
+}
+inline HDual operator*(double k, HDual x) { return {k * x.v, k * x.a, k * x.b, k * x.ab}; }
+inline HDual& operator+=(HDual& x, HDual y) { return x = x + y; }
+// f(x) with f' = d1, f'' = d2 at x.v.
+inline HDual chain(HDual x, double f, double d1, double d2) {
+  return {f, d1 * x.a, d1 * x.b, d1 * x.ab + d2 * x.a * x.b};
+}
+inline HDual cos(HDual x) {
+  const double c = std::cos(x.v), s = std::sin(x.v);
+  return chain(x, c, -s, -c);
+}
+inline HDual sin(HDual x) {
+  const double c = std::cos(x.v), s = std::sin(x.v);
+  return chain(x, s, c, -s);
+}
+
+// Buffers of the templated recursion, sized once.
+template <class S>
+struct NeBuffers {
+  explicit NeBuffers(int n)
+      : q(n), qd(n), qdd(n), tau(n), c(n), s(n), omega(n), alpha(n), ax(n + 1), ay(n + 1) {}
+  std::vector<S> q, qd, qdd, tau, c, s, omega, alpha, ax, ay;
+};
+
+// Planar Newton-Euler, the same recursion as rrb::inverse_dynamics (planar_chain.cpp) written on
+// scalar components so that it runs on Dual.
+template <class S>
+void newton_euler(const PlanarChain& ch, NeBuffers<S>& b) {
+  using std::cos;
+  using std::sin;
+  const int n = ch.dof();
+  S phi{}, omega{}, alpha{};
+  // The base accelerates at -g, which puts gravity into every link's inertial force.
+  b.ax[0] = S{-ch.gravity.x()};
+  b.ay[0] = S{-ch.gravity.y()};
+  for (int i = 0; i < n; ++i) {
+    phi += b.q[i];
+    omega += b.qd[i];
+    alpha += b.qdd[i];
+    b.c[i] = cos(phi);
+    b.s[i] = sin(phi);
+    b.omega[i] = omega;
+    b.alpha[i] = alpha;
+    const double l = ch.links[i].length;
+    const S w2 = omega * omega;
+    // a_{i+1} = a_i + l (alpha perp(u) - omega^2 u), perp(u) = (-sin, cos).
+    b.ax[i + 1] = b.ax[i] + l * (-(alpha * b.s[i]) - w2 * b.c[i]);
+    b.ay[i + 1] = b.ay[i] + l * (alpha * b.c[i] - w2 * b.s[i]);
+  }
+  S fx{}, fy{}, moment{};
+  for (int i = n - 1; i >= 0; --i) {
+    const Link& L = ch.links[i];
+    const S w2 = b.omega[i] * b.omega[i];
+    const S acx = b.ax[i] + L.com * (-(b.alpha[i] * b.s[i]) - w2 * b.c[i]);
+    const S acy = b.ay[i] + L.com * (b.alpha[i] * b.c[i] - w2 * b.s[i]);
+    const S fnx = fx, fny = fy;
+    fx = L.mass * acx + fnx;
+    fy = L.mass * acy + fny;
+    // moment_i = moment_{i+1} + I alpha + (com u) x f + ((l - com) u) x f_next
+    moment = moment + L.inertia * b.alpha[i] + L.com * (b.c[i] * fy - b.s[i] * fx) +
+             (L.length - L.com) * (b.c[i] * fny - b.s[i] * fnx);
+    b.tau[i] = moment;
+  }
+}
+
+// out_j = (J(q)^T lambda)_j, J_{:,j} = perp(tip - p_j) (planar_chain.cpp).
+template <class S>
+void jacobian_transpose_times(const PlanarChain& ch, const std::vector<S>& q, const Vector2d& lambda,
+                              std::vector<S>& px, std::vector<S>& py, std::vector<S>& out) {
+  using std::cos;
+  using std::sin;
+  const int n = ch.dof();
+  S phi{};
+  px[0] = S{};
+  py[0] = S{};
+  for (int i = 0; i < n; ++i) {
+    phi += q[i];
+    px[i + 1] = px[i] + ch.links[i].length * cos(phi);
+    py[i + 1] = py[i] + ch.links[i].length * sin(phi);
+  }
+  for (int j = 0; j < n; ++j)
+    out[j] = lambda.x() * (-(py[n] - py[j])) + lambda.y() * (px[n] - px[j]);
+}
+
+// Buffers of jacobian_transpose_times, sized once.
+template <class S>
+struct JtBuffers {
+  explicit JtBuffers(int n) : q(n), px(n + 1), py(n + 1), out(n) {}
+  std::vector<S> q, px, py, out;
+};
+
+// d (J(q)^T lambda) / d q (n x n) by forward differentiation.
+void jacobian_transpose_derivative(const PlanarChain& ch, const Ref<const VectorXd>& q, const Vector2d& lambda,
+                                   Ref<MatrixXd> d, JtBuffers<Dual>& jb) {
+  const int n = ch.dof();
+  std::vector<Dual>&qq = jb.q, &px = jb.px, &py = jb.py, &out = jb.out;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) qq[i] = {q[i], i == j ? 1.0 : 0.0};
+    jacobian_transpose_times(ch, qq, lambda, px, py, out);
+    for (int i = 0; i < n; ++i) d(i, j) = out[i].d;
+  }
+}
+
+// Grid: segment ends (0, breakpoints inside (0, duration), duration) and the node times.
+std::vector<double> make_grid(const Problem& p, int intervals, std::vector<int>& segment_start) {
+  const double T = p.duration;
+  if (!(T > 0.0)) throw std::invalid_argument("the problem's duration must be positive");
+  // Breakpoints closer than this to 0, to duration or to each other are one cut.
+  const double merge = 1e-9 * T;
+  std::vector<double> cuts{0.0};
+  for (double b : p.path->breaks())
+    if (b > merge && b < T - merge && b - cuts.back() > merge) cuts.push_back(b);
+  cuts.push_back(T);
+  std::vector<double> t{0.0};
+  segment_start.clear();
+  for (std::size_t s = 0; s + 1 < cuts.size(); ++s) {
+    const double a = cuts[s], len = cuts[s + 1] - a;
+    const double want = intervals > 0 ? static_cast<double>(intervals) * len / T : std::ceil(len / p.dt - 1e-6);
+    const int K = std::max(3, static_cast<int>(std::lround(want)));
+    segment_start.push_back(static_cast<int>(t.size()) - 1);
+    for (int k = 1; k < K; ++k) t.push_back(a + len * k / K);
+    t.push_back(cuts[s + 1]);
+  }
+  segment_start.push_back(static_cast<int>(t.size()) - 1);  // one past: the last node
+  return t;
+}
+
+void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                                  const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
+                                  Ref<MatrixXd> dqdd, NeBuffers<Dual>& b) {
+  const int n = c.dof();
+  for (int which = 0; which < 3; ++which) {
+    Ref<MatrixXd>& out = which == 0 ? dq : which == 1 ? dqd : dqdd;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        b.q[i] = {q[i], which == 0 && i == j ? 1.0 : 0.0};
+        b.qd[i] = {qd[i], which == 1 && i == j ? 1.0 : 0.0};
+        b.qdd[i] = {qdd[i], which == 2 && i == j ? 1.0 : 0.0};
+      }
+      newton_euler(c, b);
+      for (int i = 0; i < n; ++i) out(i, j) = b.tau[i].d;
+    }
+  }
+}
+
+// H (3n x 3n) = the Hessian of w^T tau(z) in z = (q, qd, qdd), by hyper-dual passes over the lower
+// triangle; the (qdd, qdd) and (qd, qdd) blocks are zero (tau = M(q) qdd + h(q, qd)) and skipped.
+void weighted_dynamics_hessian(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                               const Ref<const VectorXd>& qdd, const Ref<const VectorXd>& w, Ref<MatrixXd> H,
+                               NeBuffers<HDual>& b) {
+  const int n = c.dof();
+  auto seed = [&](int k, double& a, double& bb, int p, int r) {
+    a = k == p ? 1.0 : 0.0;
+    bb = k == r ? 1.0 : 0.0;
+  };
+  for (int r = 0; r < 3 * n; ++r)
+    for (int p = r; p < 3 * n; ++p) {
+      if (r >= n && p >= 2 * n) {  // (qd or qdd, qdd): zero
+        H(p, r) = H(r, p) = 0.0;
+        continue;
+      }
+      for (int i = 0; i < n; ++i) {
+        b.q[i] = {q[i]};
+        b.qd[i] = {qd[i]};
+        b.qdd[i] = {qdd[i]};
+        seed(i, b.q[i].a, b.q[i].b, p, r);
+        seed(n + i, b.qd[i].a, b.qd[i].b, p, r);
+        seed(2 * n + i, b.qdd[i].a, b.qdd[i].b, p, r);
+      }
+      newton_euler(c, b);
+      double h = 0.0;
+      for (int i = 0; i < n; ++i) h += w[i] * b.tau[i].ab;
+      H(p, r) = H(r, p) = h;
+    }
+}
+
+}  // namespace
+
+// The buffers of the differentiated recursions, sized once per transcription.
+struct Transcription::AdBuffers {
+  explicit AdBuffers(int n)
+      : ne(n), ne2(n), jt(n), jt2(n), H(3 * n, 3 * n), Hq(n, n), D0(n, n), D1(n, n), w(n), mu(n) {}
+  NeBuffers<Dual> ne;
+  NeBuffers<HDual> ne2;
+  JtBuffers<Dual> jt;
+  JtBuffers<HDual> jt2;
+  MatrixXd H, Hq, D0, D1;
+  VectorXd w, mu;
+};
+
+void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                                  const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
+                                  Ref<MatrixXd> dqdd) {
+  NeBuffers<Dual> b(c.dof());
+  inverse_dynamics_derivatives(c, q, qd, qdd, dq, dqd, dqdd, b);
+}
+
+std::vector<int> Transcription::union_of(std::initializer_list<const Stencil*> stencils, int extra) {
+  std::vector<int> u;
+  if (extra >= 1) u.push_back(extra);
+  for (const Stencil* s : stencils)
+    for (int k : s->node)
+      if (k >= 1) u.push_back(k);
+  std::sort(u.begin(), u.end());
+  u.erase(std::unique(u.begin(), u.end()), u.end());
+  return u;
+}
+
+Transcription::Transcription(const Problem& problem, int intervals, PathObjective objective, bool exact_hessian)
+    : p_(&problem),
+      objective_(objective),
+      n_(problem.robot.dof()),
+      ws_(problem.robot),
+      qd_(problem.robot.dof()),
+      qdd_(problem.robot.dof()),
+      tau_(problem.robot.dof()),
+      dq_(problem.robot.dof(), problem.robot.dof()),
+      dqd_(problem.robot.dof(), problem.robot.dof()),
+      dqdd_(problem.robot.dof(), problem.robot.dof()),
+      J_(2, problem.robot.dof()),
+      ad_(std::make_shared<AdBuffers>(problem.robot.dof())) {
+  if (intervals < 0) throw std::invalid_argument("the number of intervals must be >= 0");
+  std::vector<int> seg;  // first node of every segment, then the last node
+  t_ = make_grid(problem, intervals, seg);
+  const int N = static_cast<int>(t_.size()) - 1;
+  const int nseg = static_cast<int>(seg.size()) - 1;
+  q_.resize(n_, N + 1);
+
+  auto h_of = [&](int s) { return (t_[seg[s + 1]] - t_[seg[s]]) / (seg[s + 1] - seg[s]); };
+  auto central = [&](int k, double h) {
+    TorquePoint e;
+    e.node = k;
+    e.qd = {{k - 1, k + 1}, {-0.5 / h, 0.5 / h}, 0.0};
+    e.qdd = {{k - 1, k, k + 1}, {1 / (h * h), -2 / (h * h), 1 / (h * h)}, 0.0};
+    return e;
+  };
+  auto backward_qd = [](int k, double h) { return Stencil{{k, k - 1, k - 2}, {1.5 / h, -2 / h, 0.5 / h}, 0.0}; };
+  auto forward_qd = [](int k, double h) { return Stencil{{k, k + 1, k + 2}, {-1.5 / h, 2 / h, -0.5 / h}, 0.0}; };
+  auto one_sided = [&](int k, double h, int dir) {  // dir -1: backward, +1: forward
+    TorquePoint e;
+    e.node = k;
+    e.qd = dir < 0 ? backward_qd(k, h) : forward_qd(k, h);
+    const double h2 = h * h;
+    e.qdd = {{k, k + dir, k + 2 * dir, k + 3 * dir}, {2 / h2, -5 / h2, 4 / h2, -1 / h2}, 0.0};
+    return e;
+  };
+
+  reported_.assign(static_cast<std::size_t>(N + 1), -1);
+  for (int s = 0; s < nseg; ++s) {
+    const double h = h_of(s);
+    const int a = seg[s], b = seg[s + 1];
+    if (s == 0) {
+      // Start: qd0 imposed, qdd from the Taylor expansions of q_1 and q_2 with q'(0) = qd0.
+      TorquePoint e;
+      e.node = 0;
+      e.qd = {{}, {}, 1.0};
+      const double h2 = h * h;
+      e.qdd = {{0, 1, 2}, {-3.5 / h2, 4 / h2, -0.5 / h2}, -3 / h};
+      reported_[0] = static_cast<int>(points_.size());
+      points_.push_back(e);
+    } else {
+      // Breakpoint a: the right-hand side (the left one was added with the previous segment).
+      reported_[static_cast<std::size_t>(a)] = static_cast<int>(points_.size());
+      points_.push_back(one_sided(a, h, +1));
+      Continuity c;
+      c.node = a;
+      c.left = backward_qd(a, h_of(s - 1));
+      c.right = forward_qd(a, h);
+      cont_.push_back(c);
+    }
+    for (int k = a + 1; k < b; ++k) {
+      reported_[static_cast<std::size_t>(k)] = static_cast<int>(points_.size());
+      points_.push_back(central(k, h));
+    }
+    // Segment end: backward formulas (the end node, or the left-hand side of a breakpoint).
+    if (s == nseg - 1) reported_[static_cast<std::size_t>(b)] = static_cast<int>(points_.size());
+    points_.push_back(one_sided(b, h, -1));
+  }
+
+  // Variables and the derivative coefficients of every point.
+  nvar_ = N * n_;
+  for (Continuity& c : cont_) {
+    c.lambda = nvar_;
+    nvar_ += 2;
+    c.cols = union_of({&c.left, &c.right}, c.node);
+    for (int m : c.cols) {
+      double w = 0.0;
+      for (std::size_t j = 0; j < c.left.node.size(); ++j)
+        if (c.left.node[j] == m) w += c.left.w[j];
+      for (std::size_t j = 0; j < c.right.node.size(); ++j)
+        if (c.right.node[j] == m) w -= c.right.w[j];
+      c.c.push_back(w);
+    }
+  }
+  if (objective_ == PathObjective::peak) s_ = nvar_++;
+  for (TorquePoint& e : points_) {
+    if (objective_ == PathObjective::sum_squares) {
+      e.u = nvar_;
+      nvar_ += n_;
+    }
+    e.cols = union_of({&e.qd, &e.qdd}, e.node);
+    for (int m : e.cols) {
+      double wqd = 0.0, wqdd = 0.0;
+      for (std::size_t j = 0; j < e.qd.node.size(); ++j)
+        if (e.qd.node[j] == m) wqd += e.qd.w[j];
+      for (std::size_t j = 0; j < e.qdd.node.size(); ++j)
+        if (e.qdd.node[j] == m) wqdd += e.qdd.w[j];
+      e.cq.push_back(m == e.node ? 1.0 : 0.0);
+      e.cqd.push_back(wqd);
+      e.cqdd.push_back(wqdd);
+    }
+  }
+
+  // Rows and the Jacobian's structure, block by block, each block row-major.
+  int row = 0;
+  for (int k = 1; k <= N; ++k) {
+    for (int r = 0; r < 2; ++r)
+      for (int j = 0; j < n_; ++j) structure_.push_back({row + r, var(k) + j});
+    row += 2;
+  }
+  for (Continuity& c : cont_) {
+    c.row = row;
+    c.jac = static_cast<int>(structure_.size());
+    for (int i = 0; i < n_; ++i) {
+      for (int m : c.cols)
+        for (int j = 0; j < n_; ++j) structure_.push_back({row + i, var(m) + j});
+      structure_.push_back({row + i, c.lambda});
+      structure_.push_back({row + i, c.lambda + 1});
+    }
+    row += n_;
+  }
+  const bool peak = objective_ == PathObjective::peak;
+  for (TorquePoint& e : points_) {
+    e.row = row;
+    e.jac = static_cast<int>(structure_.size());
+    const int rows = (peak ? 2 : 1) * n_;
+    for (int r = 0; r < rows; ++r) {
+      for (int m : e.cols)
+        for (int j = 0; j < n_; ++j) structure_.push_back({row + r, var(m) + j});
+      structure_.push_back({row + r, peak ? s_ : e.u + r});
+    }
+    row += rows;
+  }
+  ncon_ = row;
+  if (exact_hessian) build_hessian_structure();
+}
+
+void Transcription::build_hessian_structure() {
+  std::map<std::pair<int, int>, int> index;
+  auto slot = [&](int r, int c) {  // r >= c
+    const auto [it, fresh] = index.try_emplace({r, c}, static_cast<int>(hstructure_.size()));
+    if (fresh) hstructure_.push_back({r, c});
+    return it->second;
+  };
+  // An n x n block between the variables of nodes a (rows) and b (columns): slots where lower.
+  auto block = [&](int a, int b, std::vector<int>& out) {
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j) {
+        const int r = var(a) + i, c = var(b) + j;
+        out.push_back(r >= c ? slot(r, c) : -1);
+      }
+  };
+  const int N = intervals();
+  hess_track_.assign(static_cast<std::size_t>(N + 1), {});
+  for (int k = 1; k <= N; ++k) block(k, k, hess_track_[static_cast<std::size_t>(k)]);
+  for (Continuity& c : cont_) {
+    c.hess_qq.clear();
+    c.hess_lq.clear();
+    block(c.node, c.node, c.hess_qq);
+    for (int r = 0; r < 2; ++r)
+      for (int j = 0; j < n_; ++j) c.hess_lq.push_back(slot(c.lambda + r, var(c.node) + j));
+  }
+  for (TorquePoint& e : points_) {
+    e.hess.clear();
+    const int cols = static_cast<int>(e.cols.size());
+    for (int ma = 0; ma < cols; ++ma)
+      for (int ja = 0; ja < n_; ++ja)
+        for (int mb = 0; mb < cols; ++mb)
+          for (int jb = 0; jb < n_; ++jb) {
+            const int r = var(e.cols[static_cast<std::size_t>(ma)]) + ja;
+            const int c = var(e.cols[static_cast<std::size_t>(mb)]) + jb;
+            e.hess.push_back(r >= c ? slot(r, c) : -1);
+          }
+  }
+  hess_u_.clear();
+  if (objective_ == PathObjective::sum_squares)
+    for (const TorquePoint& e : points_)
+      for (int i = 0; i < n_; ++i) hess_u_.push_back(slot(e.u + i, e.u + i));
+}
+
+double Transcription::limit(int i, double tau) const {
+  return tau >= 0.0 ? p_->robot.tau_max[i] : -p_->robot.tau_min[i];
+}
+double Transcription::normalised(int i, double tau) const { return tau / limit(i, tau); }
+
+void Transcription::fill_q(const VectorXd& x, MatrixXd& q) const {
+  q.col(0) = p_->q0;
+  for (Eigen::Index k = 1; k < q.cols(); ++k) q.col(k) = x.segment(var(static_cast<int>(k)), n_);
+}
+
+void Transcription::apply(const Stencil& s, const MatrixXd& q, Ref<VectorXd> out) const {
+  out = s.w_qd0 * p_->qd0;
+  for (std::size_t j = 0; j < s.node.size(); ++j) out += s.w[j] * q.col(s.node[j]);
+}
+
+void Transcription::point_torque(const TorquePoint& e, const MatrixXd& q, VectorXd& qd, VectorXd& qdd,
+                                 VectorXd& tau) const {
+  apply(e.qd, q, qd);
+  apply(e.qdd, q, qdd);
+  inverse_dynamics(p_->robot, q.col(e.node), qd, qdd, ws_, tau);
+}
+
+void Transcription::point_derivatives(const TorquePoint& e, const MatrixXd& q) const {
+  apply(e.qd, q, qd_);
+  apply(e.qdd, q, qdd_);
+  inverse_dynamics_derivatives(p_->robot, q.col(e.node), qd_, qdd_, dq_, dqd_, dqdd_, ad_->ne);
+}
+
+double Transcription::objective_value(const VectorXd& x) const {
+  if (objective_ == PathObjective::peak) return x[s_];
+  double f = 0.0;
+  for (const TorquePoint& e : points_)
+    for (int i = 0; i < n_; ++i) f += std::pow(normalised(i, x[e.u + i] * p_->robot.tau_max[i]), 2);
+  return f;
+}
+
+void Transcription::objective_gradient(const VectorXd& x, Ref<VectorXd> grad) const {
+  grad.setZero();
+  if (objective_ == PathObjective::peak) {
+    grad[s_] = 1.0;
+    return;
+  }
+  // u = tau / tau_max, so tau' = u tau_max / lim(u) and d tau'^2 / du = 2 u (tau_max / lim)^2,
+  // continuous through u = 0, where it is 0.
+  for (const TorquePoint& e : points_)
+    for (int i = 0; i < n_; ++i) {
+      const double u = x[e.u + i];
+      grad[e.u + i] = 2.0 * u * std::pow(p_->robot.tau_max[i] / limit(i, u), 2);
+    }
+}
+
+void Transcription::constraints(const VectorXd& x, Ref<VectorXd> g) const {
+  fill_q(x, q_);
+  const int N = intervals();
+  for (int k = 1; k <= N; ++k)
+    g.segment(2 * (k - 1), 2) = end_effector(p_->robot, q_.col(k), ws_) - p_->path->eval(t_[k]).x;
+  VectorXd& jt = ad_->w;
+  for (const Continuity& c : cont_) {
+    apply(c.left, q_, qd_);
+    apply(c.right, q_, qdd_);  // qdd_ as a second velocity buffer
+    jacobian(p_->robot, q_.col(c.node), ws_, J_);
+    jt.noalias() = J_.transpose() * x.segment(c.lambda, 2);
+    g.segment(c.row, n_) = qd_ - qdd_ - jt;
+  }
+  for (const TorquePoint& e : points_) {
+    point_torque(e, q_, qd_, qdd_, tau_);
+    if (objective_ == PathObjective::peak) {
+      const double s = x[s_];
+      for (int i = 0; i < n_; ++i) {
+        g[e.row + i] = tau_[i] / p_->robot.tau_max[i] - s;
+        g[e.row + n_ + i] = tau_[i] / -p_->robot.tau_min[i] + s;
+      }
+    } else {
+      for (int i = 0; i < n_; ++i) g[e.row + i] = tau_[i] / p_->robot.tau_max[i] - x[e.u + i];
+    }
+  }
+}
+
+void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
+  fill_q(x, q_);
+  const int N = intervals();
+  Eigen::Index idx = 0;
+  for (int k = 1; k <= N; ++k) {
+    jacobian(p_->robot, q_.col(k), ws_, J_);
+    for (int r = 0; r < 2; ++r)
+      for (int j = 0; j < n_; ++j) v[idx++] = J_(r, j);
+  }
+  MatrixXd& djt = ad_->D0;
+  for (const Continuity& c : cont_) {
+    const Vector2d lambda = x.segment(c.lambda, 2);
+    jacobian(p_->robot, q_.col(c.node), ws_, J_);
+    jacobian_transpose_derivative(p_->robot, q_.col(c.node), lambda, djt, ad_->jt);
+    idx = c.jac;
+    for (int i = 0; i < n_; ++i) {
+      for (std::size_t m = 0; m < c.cols.size(); ++m)
+        for (int j = 0; j < n_; ++j)
+          v[idx++] = (i == j ? c.c[m] : 0.0) - (c.cols[m] == c.node ? djt(i, j) : 0.0);
+      v[idx++] = -J_(0, i);
+      v[idx++] = -J_(1, i);
+    }
+  }
+  const bool peak = objective_ == PathObjective::peak;
+  for (const TorquePoint& e : points_) {
+    point_derivatives(e, q_);
+    idx = e.jac;
+    for (int r = 0; r < (peak ? 2 : 1) * n_; ++r) {
+      const int i = r % n_;
+      const bool upper = r < n_;
+      const double scale = upper ? 1.0 / p_->robot.tau_max[i] : 1.0 / -p_->robot.tau_min[i];
+      for (std::size_t m = 0; m < e.cols.size(); ++m)
+        for (int j = 0; j < n_; ++j)
+          v[idx++] = scale * (e.cq[m] * dq_(i, j) + e.cqd[m] * dqd_(i, j) + e.cqdd[m] * dqdd_(i, j));
+      v[idx++] = peak && !upper ? 1.0 : -1.0;  // s (upper: -1, lower: +1), or u_{e,i}: -1
+    }
+  }
+}
+
+void Transcription::hessian_values(const VectorXd& x, double obj_factor, const VectorXd& lambda,
+                                   Ref<VectorXd> v) const {
+  v.setZero();
+  if (hstructure_.empty()) return;
+  fill_q(x, q_);
+  AdBuffers& ad = *ad_;
+  const PlanarChain& ch = p_->robot;
+  auto add_block = [&](const std::vector<int>& idx, const MatrixXd& B) {
+    for (int i = 0; i < n_; ++i)
+      for (int j = 0; j < n_; ++j)
+        if (const int s = idx[static_cast<std::size_t>(i * n_ + j)]; s >= 0) v[s] += B(i, j);
+  };
+  // Hq = the Hessian in q of lx * tip_x + ly * tip_y + sum_i mu_i (J(q)^T lb)_i at q_node (one
+  // hyper-dual pass per lower entry; the tip is the last of the recursion's positions).
+  auto kinematic_hessian = [&](int node, double lx, double ly, const VectorXd* mu, const Vector2d& lb) {
+    JtBuffers<HDual>& b = ad.jt2;
+    for (int r = 0; r < n_; ++r)
+      for (int p = r; p < n_; ++p) {
+        for (int i = 0; i < n_; ++i)
+          b.q[i] = {q_(i, node), i == p ? 1.0 : 0.0, i == r ? 1.0 : 0.0, 0.0};
+        jacobian_transpose_times(ch, b.q, lb, b.px, b.py, b.out);
+        double h = lx * b.px[n_].ab + ly * b.py[n_].ab;
+        if (mu)
+          for (int i = 0; i < n_; ++i) h += (*mu)[i] * b.out[i].ab;
+        ad.Hq(p, r) = ad.Hq(r, p) = h;
+      }
+  };
+  const int N = intervals();
+  for (int k = 1; k <= N; ++k) {
+    const double lx = lambda[2 * (k - 1)], ly = lambda[2 * (k - 1) + 1];
+    if (lx == 0.0 && ly == 0.0) continue;
+    kinematic_hessian(k, lx, ly, nullptr, Vector2d::Zero());
+    add_block(hess_track_[static_cast<std::size_t>(k)], ad.Hq);
+  }
+  for (const Continuity& c : cont_) {
+    // g = qd^- - qd^+ - J(q_b)^T lambda_b: only the last term is nonlinear.
+    ad.mu = -lambda.segment(c.row, n_);
+    const Vector2d lb = x.segment(c.lambda, 2);
+    kinematic_hessian(c.node, 0.0, 0.0, &ad.mu, lb);
+    add_block(c.hess_qq, ad.Hq);
+    // d^2 / d lambda_r d q_j of mu^T J^T lambda_b = sum_i mu_i d J_{r,i} / d q_j.
+    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(1.0, 0.0), ad.D0, ad.jt);
+    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(0.0, 1.0), ad.D1, ad.jt);
+    for (int j = 0; j < n_; ++j) {
+      v[c.hess_lq[static_cast<std::size_t>(j)]] += ad.mu.dot(ad.D0.col(j));
+      v[c.hess_lq[static_cast<std::size_t>(n_ + j)]] += ad.mu.dot(ad.D1.col(j));
+    }
+  }
+  const bool peak = objective_ == PathObjective::peak;
+  for (const TorquePoint& e : points_) {
+    // The rows' multipliers over the limits: lambda^T g = w^T tau + (terms linear in s or u).
+    bool any = false;
+    for (int i = 0; i < n_; ++i) {
+      ad.w[i] = lambda[e.row + i] / ch.tau_max[i];
+      if (peak) ad.w[i] += lambda[e.row + n_ + i] / -ch.tau_min[i];
+      any = any || ad.w[i] != 0.0;
+    }
+    if (!any) continue;
+    apply(e.qd, q_, qd_);
+    apply(e.qdd, q_, qdd_);
+    weighted_dynamics_hessian(ch, q_.col(e.node), qd_, qdd_, ad.w, ad.H, ad.ne2);
+    // z = C x_cols with z_A = c_A[m] q_m, A in (q, qd, qdd): H_cols(ma ja, mb jb) = sum_AB cA cB H_z.
+    const std::size_t cols = e.cols.size();
+    const std::vector<double>* c[3] = {&e.cq, &e.cqd, &e.cqdd};
+    std::size_t idx = 0;
+    for (std::size_t ma = 0; ma < cols; ++ma)
+      for (int ja = 0; ja < n_; ++ja)
+        for (std::size_t mb = 0; mb < cols; ++mb)
+          for (int jb = 0; jb < n_; ++jb, ++idx) {
+            const int s = e.hess[idx];
+            if (s < 0) continue;
+            double h = 0.0;
+            for (int A = 0; A < 3; ++A) {
+              const double ca = (*c[A])[ma];
+              if (ca == 0.0) continue;
+              for (int B = 0; B < 3; ++B) {
+                const double cb = (*c[B])[mb];
+                if (cb != 0.0) h += ca * cb * ad.H(A * n_ + ja, B * n_ + jb);
+              }
+            }
+            v[s] += h;
+          }
+  }
+  if (!peak) {
+    std::size_t k = 0;
+    for (const TorquePoint& e : points_)
+      for (int i = 0; i < n_; ++i, ++k)
+        v[hess_u_[k]] += obj_factor * 2.0 * std::pow(ch.tau_max[i] / limit(i, x[e.u + i]), 2);
+  }
+}
+
+NlpProblem Transcription::nlp() const {
+  NlpProblem p;
+  p.n = nvar_;
+  p.m = ncon_;
+  p.x_lo = VectorXd::Constant(nvar_, -kInf);
+  p.x_hi = VectorXd::Constant(nvar_, kInf);
+  if (s_ >= 0) p.x_lo[s_] = 0.0;
+  p.g_lo = VectorXd::Zero(ncon_);
+  p.g_hi = VectorXd::Zero(ncon_);
+  if (objective_ == PathObjective::peak)
+    for (const TorquePoint& e : points_)
+      for (int i = 0; i < n_; ++i) {
+        p.g_lo[e.row + i] = -kInf;     // tau_i / tau_max_i - s <= 0
+        p.g_hi[e.row + n_ + i] = kInf;  // tau_i / |tau_min_i| + s >= 0
+      }
+  p.jacobian_structure = structure_;
+  p.f = [this](const VectorXd& x) { return objective_value(x); };
+  p.grad_f = [this](const VectorXd& x, Ref<VectorXd> g) { objective_gradient(x, g); };
+  p.g = [this](const VectorXd& x, Ref<VectorXd> g) { constraints(x, g); };
+  p.jacobian = [this](const VectorXd& x, Ref<VectorXd> v) { jacobian_values(x, v); };
+  if (!hstructure_.empty()) {
+    p.hessian_structure = hstructure_;
+    p.hessian = [this](const VectorXd& x, double obj_factor, const VectorXd& lambda, Ref<VectorXd> v) {
+      hessian_values(x, obj_factor, lambda, v);
+    };
+  }
+  return p;
+}
+
+MatrixXd Transcription::positions(const VectorXd& x) const {
+  MatrixXd q(n_, intervals() + 1);
+  fill_q(x, q);
+  return q;
+}
+
+VectorXd Transcription::pack(const MatrixXd& q_nodes) const {
+  VectorXd x = VectorXd::Zero(nvar_);
+  for (int k = 1; k <= intervals(); ++k) x.segment(var(k), n_) = q_nodes.col(k);
+  fill_q(x, q_);
+  for (const Continuity& c : cont_) {
+    apply(c.left, q_, qd_);
+    apply(c.right, q_, qdd_);
+    jacobian(p_->robot, q_.col(c.node), ws_, J_);
+    const Eigen::Matrix2d JJt = J_ * J_.transpose();
+    x.segment(c.lambda, 2) = JJt.lu().solve(J_ * (qd_ - qdd_));
+  }
+  if (s_ >= 0) x[s_] = peak(x);
+  if (objective_ == PathObjective::sum_squares)
+    for (const TorquePoint& e : points_) {
+      point_torque(e, q_, qd_, qdd_, tau_);
+      x.segment(e.u, n_) = tau_.cwiseQuotient(p_->robot.tau_max);
+    }
+  return x;
+}
+
+double Transcription::peak(const VectorXd& x) const {
+  fill_q(x, q_);
+  double pk = 0.0;
+  for (const TorquePoint& e : points_) {
+    point_torque(e, q_, qd_, qdd_, tau_);
+    for (int i = 0; i < n_; ++i) pk = std::max(pk, std::abs(normalised(i, tau_[i])));
+  }
+  return pk;
+}
+
+double Transcription::max_path_error(const VectorXd& x) const {
+  fill_q(x, q_);
+  double err = 0.0;
+  for (int k = 0; k <= intervals(); ++k)
+    err = std::max(err, (end_effector(p_->robot, q_.col(k), ws_) - p_->path->eval(t_[k]).x).norm());
+  return err;
+}
+
+Trajectory Transcription::trajectory(const VectorXd& x) const {
+  fill_q(x, q_);
+  const int N = intervals();
+  Trajectory tr;
+  tr.t = t_;
+  tr.q = q_;
+  tr.qd.resize(n_, N + 1);
+  tr.qdd.resize(n_, N + 1);
+  tr.tau.resize(n_, N + 1);
+  for (int k = 0; k <= N; ++k) {
+    point_torque(points_[static_cast<std::size_t>(reported_[static_cast<std::size_t>(k)])], q_, qd_, qdd_, tau_);
+    tr.qd.col(k) = qd_;
+    tr.qdd.col(k) = qdd_;
+    tr.tau.col(k) = tau_;
+  }
+  return tr;
+}
+
+}  // namespace rrb

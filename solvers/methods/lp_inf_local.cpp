@@ -1,0 +1,197 @@
+// lp-inf-local: the local infinity-norm problem (methods.md, "Infinity-norm formulations") at every
+// RK4 stage, solved exactly by a dense simplex of its own (solvers/small_lp.hpp); the same LP as
+// ipopt-inf-local and nlopt-inf-local, with each torque row divided by its limit:
+//   x = (q_ddot, t):  min t  s.t.  J q_ddot = b,
+//                     (M_i q_ddot + h_i) / tau_max_i <= t,   -(M_i q_ddot + h_i) / |tau_min_i| <= t.
+// n + 1 unknowns, 2 equalities, 2n inequalities; an optimal vertex has n - 1 torque rows active.
+//
+// Cold start: q_ddot0 = J^+ b and t0 = its peak |tau'| is feasible, and it is a vertex of the
+// simplex's working set {J rows; the row that attains the peak; q_ddot_j fixed for the n - 2
+// joints outside the best-conditioned pair of columns of J (the 2 x 2 minor of largest |det|)}.
+// The simplex drops the fixed coordinates as it goes, so it ends on a vertex of torque rows; from
+// random states that takes about n pivots (measured: 1.05, 2.05, 7.9, 14.4, 36 for n = 3, 4, 8,
+// 16, 32). Ties (several torque rows at the peak, both rows of a joint at t = 0) make degenerate
+// pivots; after the first one the simplex follows Bland's rule, which cannot cycle (small_lp.hpp).
+// Warm start: the optimal set of active torque rows of the previous solve. Along a path it is
+// almost always still optimal (one factorisation, one feasibility check, one multiplier solve, no
+// pivot; measured: 3581 of 3585 stages on paper-3r, 790 of 801 on chain-8-gravity's first 0.2 s),
+// or a pivot away. When it is singular, or infeasible at the new stage (the active set changed
+// because a new row became violated), the solve starts cold.
+//
+// The warm basis is a cache of the last solve, not a mode: it changes the work, not the answer,
+// wherever the LP's optimal q_ddot is unique (the generic case), because the answer is computed
+// from the optimal basis, however it was reached (warm and cold rollouts of paper-3r agree to the
+// last bit). Where it is not unique (an optimal edge rather than a vertex), any optimal vertex is
+// an answer, with the same t.
+//
+// Counters: solves (LP solves, one a stage), iterations (simplex pivots, warm and cold),
+// warm_starts (stages where the warm basis held: it was nonsingular and feasible and the simplex
+// from it reached the optimum), cold_starts (the rest, the first stage included),
+// degenerate_pivots (pivots of zero length).
+#include <cmath>
+#include <string>
+
+#include "solvers/kernels/linalg.hpp"
+#include "solvers/method.hpp"
+#include "solvers/backends/small_lp.hpp"
+
+namespace rrb {
+namespace {
+
+struct LpInfLocalOptions {
+  // The multipliers sum to 1 (the t column is -1 in every torque row), so this absolute tolerance
+  // on their sign is relative to t; a warm vertex is feasible when every torque row holds to tol
+  // times the size of its terms. Measured at the optimum of random states: multipliers within
+  // 1e-10 of zero occur at n = 32 (rounding); for n <= 16 all were positive.
+  double tol = 1e-10;
+  // Pivots per LP solve: a cold start takes about n (see the top), a warm one usually none.
+  int max_iterations = 100;
+  bool warm_start = true;   // start from the previous solve's optimal basis
+  double min_rcond = 1e-3;  // J is singular below this sigma_min / sigma_max (as ipopt-inf-local, hs-pinv)
+
+  static void declare(OptionBinder<LpInfLocalOptions>& b) {
+    b.real("tol", &LpInfLocalOptions::tol,
+           "simplex tolerance: on the sign of multipliers (which sum to 1) and on the feasibility of a warm basis",
+           Range::open(0.0, 1e-3));
+    b.integer("max_iterations", &LpInfLocalOptions::max_iterations,
+              "simplex pivots per LP solve; more is a not_converged status", 1, 100000);
+    b.boolean("warm_start", &LpInfLocalOptions::warm_start,
+              "start from the previous solve's optimal set of active torque rows (cold when it is infeasible or singular)");
+    b.real("min_rcond", &LpInfLocalOptions::min_rcond,
+           "J counts as singular when sigma_min/sigma_max of J is below this", Range::open(0.0, 1.0));
+  }
+};
+
+class LpInfLocal final : public LocalMethod {
+ public:
+  using Options = LpInfLocalOptions;
+  static constexpr MethodFamily kFamily = MethodFamily::optimisation;
+  explicit LpInfLocal(const Options& o) : options_(o) {
+    settings_.tol = o.tol;
+    settings_.max_iterations = o.max_iterations;
+  }
+
+  void reset(const Problem& p) override {
+    const int n = p.robot.dof();
+    n_ = n;
+    up_ = p.robot.tau_max;
+    down_ = p.robot.tau_min.cwiseAbs();
+    lq_.resize(n);
+    qdd0_.resize(n);
+    lp_.resize(n + 1, 2, 2 * n);
+    lp_.c.setZero();
+    lp_.c[n] = 1.0;
+    lp_.G.col(n).setConstant(-1.0);
+    warm_basis_.resize(n - 1);
+    have_warm_ = false;
+    solves_ = iterations_ = warm_starts_ = cold_starts_ = degenerate_ = 0;
+  }
+
+  StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
+    const int n = n_;
+    const double rcond = lq_.factorise(s.J);
+    if (!(rcond >= options_.min_rcond))  // NaN counts as singular
+      return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
+    // The programme at this stage.
+    lp_.A.leftCols(n) = s.J;
+    lp_.b = s.b;
+    for (int i = 0; i < n; ++i) {
+      lp_.G.row(i).head(n) = s.M.row(i) / up_[i];
+      lp_.g[i] = -s.h[i] / up_[i];
+      lp_.G.row(n + i).head(n) = -s.M.row(i) / down_[i];
+      lp_.g[n + i] = s.h[i] / down_[i];
+    }
+    ++solves_;
+    SmallLpOutcome out = SmallLpOutcome::singular_start;
+    if (options_.warm_start && have_warm_) {
+      lp_.basis = warm_basis_;
+      out = lp_.solve(settings_);
+      iterations_ += lp_.iterations();
+      degenerate_ += lp_.degenerate_steps();
+      if (out == SmallLpOutcome::optimal) ++warm_starts_;
+    }
+    if (out != SmallLpOutcome::optimal) {
+      cold_start(s);
+      out = lp_.solve(settings_);
+      iterations_ += lp_.iterations();
+      degenerate_ += lp_.degenerate_steps();
+      ++cold_starts_;
+    }
+    have_warm_ = false;
+    if (out == SmallLpOutcome::iteration_limit)
+      return StepResult::failure(Status::not_converged, "simplex: no optimum within max_iterations = " +
+                                                            std::to_string(options_.max_iterations) + " pivots");
+    if (out != SmallLpOutcome::optimal)
+      return StepResult::failure(Status::solver_error, std::string("simplex: ") + to_string(out));
+    qdd = lp_.x().head(n);
+    tau.noalias() = s.M * qdd;
+    tau += s.h;
+    if (!lp_.basis_has_fixed_rows()) {
+      warm_basis_ = lp_.basis;
+      have_warm_ = true;
+    }
+    return {};
+  }
+
+  nlohmann::json counters() const override {
+    return {{"solves", solves_},
+            {"iterations", iterations_},
+            {"warm_starts", warm_starts_},
+            {"cold_starts", cold_starts_},
+            {"degenerate_pivots", degenerate_}};
+  }
+
+ private:
+  // The cold working set (see the top), after lq_.factorise(s.J).
+  void cold_start(const StageData& s) {
+    const int n = n_;
+    lq_.min_norm_solve(s.b, qdd0_);
+    // The row attaining the peak at (q_ddot0, t): the smallest index among ties.
+    int peak_row = 0;
+    double peak = -INFINITY;
+    for (int k = 0; k < 2 * n; ++k) {
+      const double v = lp_.G.row(k).head(n).dot(qdd0_) - lp_.g[k];
+      if (v > peak) {
+        peak = v;
+        peak_row = k;
+      }
+    }
+    // The pair of columns of J with the largest |2 x 2 minor| stays free.
+    int a = 0, c = 1;
+    double best = -1.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const double d = std::abs(s.J(0, i) * s.J(1, j) - s.J(0, j) * s.J(1, i));
+        if (d > best) {
+          best = d;
+          a = i;
+          c = j;
+        }
+      }
+    int r = 0;
+    for (int j = 0; j < n; ++j)
+      if (j != a && j != c) lp_.basis[r++] = 2 * n + j;  // fixed coordinate j
+    lp_.basis[r] = peak_row;
+    lp_.fixed.head(n) = qdd0_;
+    lp_.fixed[n] = 0.0;
+  }
+
+  Options options_;
+  SmallLpSettings settings_;
+  int n_ = 0;
+  VectorXd up_, down_;  // tau_max, |tau_min|
+  TaskLQ lq_;
+  VectorXd qdd0_;
+  SmallLp lp_;
+  Eigen::VectorXi warm_basis_;
+  bool have_warm_ = false;
+  long solves_ = 0, iterations_ = 0, warm_starts_ = 0, cold_starts_ = 0, degenerate_ = 0;
+};
+
+}  // namespace
+
+RRB_REGISTER_LOCAL_METHOD(LpInfLocal, "lp-inf-local",
+                          "Local infinity-norm torque minimisation (an LP in q_ddot and t) by a warm-started dense "
+                          "simplex at each stage");
+
+}  // namespace rrb

@@ -1,0 +1,191 @@
+// nlopt-inf-local: the local infinity-norm problem (methods.md, "Infinity-norm formulations") at
+// every RK4 stage, solved by NLopt through its adapter; the same LP as ipopt-inf-local (InfNormLp):
+//   x = (q_ddot, t):  min t  s.t.  J q_ddot = b,
+//                     M_i q_ddot - tau_max_i t <= -h_i,   -M_i q_ddot - |tau_min_i| t <= h_i,   t >= 0.
+//
+// Algorithm: LD_SLSQP (Kraft's sequential least-squares QP). Of NLopt's algorithms only SLSQP,
+// COBYLA, ISRES and the AUGLAG family accept equality constraints. ISRES is a stochastic global
+// search that needs finite bounds on every variable; AUGLAG moves the constraints into a penalty, so
+// J q_ddot = b holds only as far as the penalty has converged; COBYLA builds linear models from
+// function values alone, ignoring the exact (constant) derivatives we have, and converges only as
+// its trust radius shrinks. SLSQP takes the derivatives, and each of its steps solves a QP whose
+// constraints are the linearised ones, which for an LP are the constraints themselves: every
+// iterate satisfies J q_ddot = b to rounding from a start that does, and once the QP's active set
+// is the optimal one (n - 1 torque rows with the two task rows) the step lands on that vertex to
+// rounding, whatever the quasi-Newton matrix. Measured on paper-3r (defaults otherwise): SLSQP
+// runs the whole path at ~5.6 evaluations a stage and matches a vertex enumeration to 1e-13;
+// COBYLA (offered for comparison) leaves the task by 4e-3 at t = 0.12 s and the run stops there;
+// LD_AUGLAG (local LD_LBFGS) fails at the first stage and LD_AUGLAG_EQ (local SLSQP) runs out of
+// evaluations at t = 0.07 s. Scaling the objective up (to make one QP step reach the vertex) makes
+// SLSQP's line search roundoff-limited, so t is left in its natural units.
+// Termination is NLopt's (xtol_rel, ftol_rel between successive line-search points), with no
+// polishing: at 300 random states of each test chain, xtol_rel = 1e-10, ftol_rel = 1e-12 stopped one
+// chain-8 solve 2e-4 above the optimum; the defaults 1e-12, 1e-14 matched all 900 to 3e-11, for
+// about one evaluation more per stage.
+#include <cmath>
+#include <limits>
+
+#include "solvers/kernels/inf_norm_lp.hpp"
+#include "solvers/kernels/linalg.hpp"
+#include "solvers/method.hpp"
+#include "solvers/backends/nlopt_adapter.hpp"
+
+namespace rrb {
+namespace {
+
+struct NloptInfLocalOptions {
+  std::string algorithm = "LD_SLSQP";  // NLopt algorithm (one that takes equality constraints)
+  double xtol_rel = 1e-12;             // NLopt xtol_rel (tight on purpose, see the top)
+  double ftol_rel = 1e-14;             // NLopt ftol_rel
+  int maxeval = 500;                   // NLopt maxeval per stage (objective evaluations)
+  bool warm_start = true;              // start from the previous stage's solution when it is the better start
+  double min_rcond = 1e-3;             // J counts as singular below this sigma_min / sigma_max
+
+  static void declare(OptionBinder<NloptInfLocalOptions>& b) {
+    b.choice("algorithm", &NloptInfLocalOptions::algorithm,
+             "NLopt algorithm that takes equality constraints; LN_COBYLA is for comparison and leaves the "
+             "task within a fraction of a second (a not_converged status), see the source",
+             {"LD_SLSQP", "LN_COBYLA"});
+    b.real("xtol_rel", &NloptInfLocalOptions::xtol_rel, "NLopt relative tolerance on x (xtol_rel)",
+           Range::open(0.0, 1.0));
+    b.real("ftol_rel", &NloptInfLocalOptions::ftol_rel, "NLopt relative tolerance on t (ftol_rel)",
+           Range::open(0.0, 1.0));
+    b.integer("maxeval", &NloptInfLocalOptions::maxeval, "NLopt evaluation cap per stage (maxeval)", 1, 1000000);
+    b.boolean("warm_start", &NloptInfLocalOptions::warm_start,
+              "start from the previous stage's solution, projected onto J q_ddot = b, when its peak is lower "
+              "than the minimum-norm solution's");
+    b.real("min_rcond", &NloptInfLocalOptions::min_rcond,
+           "J counts as singular when sigma_min/sigma_max of J is below this", Range::open(0.0, 1.0));
+  }
+};
+
+class NloptInfLocal final : public LocalMethod {
+ public:
+  using Options = NloptInfLocalOptions;
+  static constexpr MethodFamily kFamily = MethodFamily::optimisation;
+  explicit NloptInfLocal(const Options& o) : options_(o), solver_(settings(o)) {}
+
+  void reset(const Problem& p) override {
+    const int n = p.robot.dof();
+    lp_ = InfNormLp(p.robot);
+    lq_.resize(n);
+    qdd_.resize(n);
+    have_previous_ = false;
+    previous_.resize(n + 1);
+    solves_ = evaluations_ = warm_starts_ = 0;
+
+    // The problem's callbacks read lp_'s current stage (C, hi; rows 0-1 the task, the rest the
+    // torque bounds), each row scaled per stage so that one fixed tolerance is relative: the task
+    // rows by 1 / (1 + |b|) (the suite's exact tracking is 1e-9 of that), the torque rows by
+    // 1 / (limit (1 + t0)), t0 the start's peak (an upper bound on the optimum). A fixed absolute
+    // tolerance would be below rounding once a run's accelerations grow large.
+    nlp_ = {};
+    nlp_.n = n + 1;
+    nlp_.x_lo = VectorXd::Constant(n + 1, -std::numeric_limits<double>::infinity());
+    nlp_.x_hi = VectorXd::Constant(n + 1, std::numeric_limits<double>::infinity());
+    nlp_.x_lo[n] = 0.0;  // t >= 0
+    nlp_.x0 = VectorXd::Zero(n + 1);
+    nlp_.f = [n](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> grad) {
+      if (grad.size() > 0) {
+        grad.setZero();
+        grad[n] = 1.0;
+      }
+      return x[n];
+    };
+    nlp_.equality.tol = VectorXd::Constant(2, kTol);
+    nlp_.equality.c = [this](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> c,
+                             Eigen::Ref<RowMajorMatrixXd> jac) {
+      c.noalias() = lp_.C().topRows(2) * x;
+      c -= lp_.hi().head(2);
+      c *= task_scale_;
+      if (jac.size() > 0) jac = task_scale_ * lp_.C().topRows(2);
+    };
+    limit_.resize(2 * n);
+    limit_ << p.robot.tau_max, p.robot.tau_min.cwiseAbs();
+    torque_scale_.resize(2 * n);
+    nlp_.inequality.tol = VectorXd::Constant(2 * n, kTol);
+    nlp_.inequality.c = [this, n](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> c,
+                                  Eigen::Ref<RowMajorMatrixXd> jac) {
+      c.noalias() = lp_.C().bottomRows(2 * n) * x;
+      c -= lp_.hi().tail(2 * n);
+      c.array() *= torque_scale_.array();
+      if (jac.size() > 0) jac.noalias() = torque_scale_.asDiagonal() * lp_.C().bottomRows(2 * n);
+    };
+  }
+
+  StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
+    const double rcond = lq_.factorise(s.J);
+    if (!(rcond >= options_.min_rcond))
+      return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
+    lp_.set_stage(s);
+    const auto n = qdd_.size();
+    // A feasible start: the minimum-norm acceleration and its peak |tau'| ...
+    lq_.min_norm_solve(s.b, qdd_);
+    nlp_.x0.head(n) = qdd_;
+    nlp_.x0[n] = lp_.peak_of(s, qdd_);
+    // ... or the previous stage's solution moved onto this stage's task (its nearest point on
+    // J q_ddot = b) when that starts lower: a sensible start is feasible and no worse than the cold one.
+    if (options_.warm_start && have_previous_) {
+      const Vector2d r = s.b - s.J * previous_.head(n);
+      lq_.min_norm_solve(r, qdd_);
+      qdd_ += previous_.head(n);
+      const double t_warm = lp_.peak_of(s, qdd_);
+      if (t_warm <= nlp_.x0[n]) {
+        nlp_.x0.head(n) = qdd_;
+        nlp_.x0[n] = t_warm;
+        ++warm_starts_;
+      }
+    }
+    have_previous_ = false;
+    task_scale_ = 1.0 / (1.0 + s.b.norm());
+    torque_scale_ = (limit_ * (1.0 + nlp_.x0[n])).cwiseInverse();
+    const NloptOutcome out = solver_.solve(nlp_);
+    ++solves_;
+    evaluations_ += out.evaluations;
+    if (out.status != Status::ok) return StepResult::failure(out.status, out.message);
+    if (!(out.equality_violation <= kTol))
+      return StepResult::failure(Status::not_converged,
+                                 out.message + ", but off the task (|J q_ddot - b| = " +
+                                     format_number((s.J * out.x.head(n) - s.b).norm()) + ")");
+    qdd = out.x.head(n);
+    tau.noalias() = s.M * qdd;
+    tau += s.h;
+    previous_ = out.x;
+    have_previous_ = true;
+    return {};
+  }
+
+  nlohmann::json counters() const override {
+    return {{"solves", solves_}, {"nlopt_evaluations", evaluations_}, {"warm_starts", warm_starts_}};
+  }
+
+ private:
+  static NloptSettings settings(const Options& o) {
+    NloptSettings st;
+    st.algorithm = o.algorithm;
+    st.xtol_rel = o.xtol_rel;
+    st.ftol_rel = o.ftol_rel;
+    st.maxeval = o.maxeval;
+    return st;
+  }
+
+  static constexpr double kTol = 1e-10;  // NLopt's tolerance on every (scaled) constraint row
+
+  Options options_;
+  NloptSolver solver_;
+  InfNormLp lp_;
+  NloptProblem nlp_;
+  TaskLQ lq_;
+  VectorXd qdd_, previous_;
+  double task_scale_ = 1.0;
+  VectorXd limit_, torque_scale_;  // limit_: tau_max then |tau_min| (2n)
+  bool have_previous_ = false;
+  long solves_ = 0, evaluations_ = 0, warm_starts_ = 0;
+};
+
+}  // namespace
+
+RRB_REGISTER_LOCAL_METHOD(NloptInfLocal, "nlopt-inf-local",
+                          "Local infinity-norm torque minimisation (an LP in q_ddot and t) by NLopt (SLSQP) at each stage");
+
+}  // namespace rrb
