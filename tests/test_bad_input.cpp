@@ -59,7 +59,7 @@ TEST(BadInput, MalformedMethodOptionsAreRefused) {
     fs::remove(out);
     const Output o = rrbench("run -s " + spec + " --out " + out.string());
     EXPECT_EQ(o.status, 2) << spec << ": " << o.text;
-    EXPECT_NE(o.text.find("command line: -s " + spec + ": expected"), std::string::npos) << o.text;
+    EXPECT_NE(o.text.find("command line: -m " + spec + ": expected"), std::string::npos) << o.text;
     EXPECT_NE(o.text.find(names), std::string::npos) << o.text;
     EXPECT_FALSE(fs::exists(out)) << spec;
   }
@@ -125,14 +125,37 @@ TEST(BadInput, MalformedSuiteArgumentsAreRefused) {
   }
 }
 
+// Writes `text` to f and checks that merge, report and a resuming suite refuse it with `says`.
+void run_case(const fs::path& f, const std::string& text, const std::string& says) {
+  const fs::path dir = f.parent_path();
+  {
+    std::ofstream(f) << text;
+    for (const std::string& args : {"merge " + f.string() + " -o " + (dir / "m.json").string(),
+                                    "report " + f.string() + " --out " + (dir / "rep").string(),
+                                    "suite paper --out " + f.string()}) {
+      const Output o = rrbench(args);
+      EXPECT_EQ(o.status, 2) << args << ": " << o.text;
+      EXPECT_NE(o.text.find(f.string() + ": " + says), std::string::npos) << args << ": " << o.text;
+      std::ifstream back(f);
+      std::stringstream now;
+      now << back.rdbuf();
+      EXPECT_EQ(now.str(), text);
+    }
+    EXPECT_FALSE(fs::exists(dir / "m.json"));
+  }
+}
+
+
 // Malformed results files given to merge, report or a resuming suite: exit 2 naming the file and
 // the run's field, and the file is left as it was.
 TEST(BadInput, MalformedResultsFilesAreRefused) {
   const fs::path dir = fs::temp_directory_path() / "rrb_bad_results";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const nlohmann::json good = {{"problem", "paper-3r"}, {"solver", "hs-pinv"}, {"status", "ok"},
-                               {"program_version", "0.1.0+x"}, {"cell", {{"key", "ab"}, {"index", 0}}}};
+  // A run that measured nothing (a crashed cell) needs no summary; schema 1 calls the method "solver".
+  const std::string key(64, 'a');
+  const nlohmann::json good = {{"problem", "paper-3r"}, {"solver", "hs-pinv"}, {"status", "crash"},
+                               {"program_version", "0.1.0+x"}, {"cell", {{"key", key}, {"index", 0}}}};
   std::vector<std::pair<nlohmann::json, std::string>> cases;
   cases.push_back({nlohmann::json::array({3}), "/runs/0: expected a run object"});
   for (const char* k : {"problem", "solver", "status"}) {
@@ -152,25 +175,29 @@ TEST(BadInput, MalformedResultsFilesAreRefused) {
     r = good;
     r["provenance"] = "yesterday";
     cases.push_back({nlohmann::json::array({r}), "/runs/0/provenance: expected a provenance object"});
+    r = good;
+    r["cell"]["key"] = "ab";
+    cases.push_back({nlohmann::json::array({r}), "/runs/0/cell/key: expected a SHA-256 key"});
+    r = good;
+    r["status"] = "bogus";
+    cases.push_back({nlohmann::json::array({r}), "/runs/0/status: expected a status (one of ok, "});
+    r = good;
+    r["status"] = "ok";
+    cases.push_back({nlohmann::json::array({r}), "/runs/0: expected an ok run with a summary"});
   }
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const auto& [runs, says] = cases[i];
     const fs::path f = dir / std::string("r").append(std::to_string(i)).append(".json");
     const std::string text = nlohmann::json{{"schema_version", 1}, {"runs", runs}}.dump();
-    std::ofstream(f) << text;
-    for (const std::string& args : {"merge " + f.string() + " -o " + (dir / "m.json").string(),
-                                    "report " + f.string() + " --out " + (dir / "rep").string(),
-                                    "suite paper --out " + f.string()}) {
-      const Output o = rrbench(args);
-      EXPECT_EQ(o.status, 2) << args << ": " << o.text;
-      EXPECT_NE(o.text.find(f.string() + ": " + says), std::string::npos) << args << ": " << o.text;
-      std::ifstream back(f);
-      std::stringstream now;
-      now << back.rdbuf();
-      EXPECT_EQ(now.str(), text);
-    }
-    EXPECT_FALSE(fs::exists(dir / "m.json"));
+    run_case(f, text, says);
   }
+  // The document itself: no, or another, schema version.
+  const std::size_t n = cases.size();
+  run_case(dir / "v-missing.json", nlohmann::json{{"runs", nlohmann::json::array({good})}}.dump(),
+           "/schema_version: expected this required field");
+  run_case(dir / "v-99.json", nlohmann::json{{"schema_version", 99}, {"runs", nlohmann::json::array({good})}}.dump(),
+           "/schema_version: expected an integer in [1, 2]");
+  EXPECT_GT(n, 0u);
   fs::remove_all(dir);
 }
 

@@ -15,6 +15,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
+#include <algorithm>
 
 namespace {
 
@@ -22,6 +24,13 @@ namespace fs = std::filesystem;
 
 using rrb::testing::Output;
 using rrb::testing::rrbench;
+
+// No temporary file of the atomic writes is left in `dir` (they are named .NAME.XXXXXX).
+bool no_temporaries(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind('.', 0) == 0) return false;
+  return true;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -44,35 +53,84 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, RunWritesTheResultsSchema) {
   const fs::path out = dir_ / "r.json";
-  const Output o = rrbench("run -p paper-3r -s hs-pinv --series --out " + out.string());
+  const Output o = rrbench("run -p paper-3r -m hs-pinv --series --out " + out.string());
   ASSERT_EQ(o.status, 0) << o.text;
   EXPECT_NE(o.text.find("| paper-3r | hs-pinv | ok |"), std::string::npos) << o.text;
   const auto j = nlohmann::json::parse(slurp(out));
-  EXPECT_EQ(j["schema_version"], 1);
+  EXPECT_EQ(j["schema_version"], 2);
   for (const char* k : {"git_commit", "date", "compiler", "cxx_flags", "build_type", "cpu_model", "libraries"})
     EXPECT_TRUE(j["provenance"].contains(k)) << k;
   for (const char* k : {"eigen", "ipopt", "nlopt"}) EXPECT_TRUE(j["provenance"]["libraries"].contains(k)) << k;
   ASSERT_EQ(j["runs"].size(), 1u);
   const auto& r = j["runs"][0];
-  for (const char* k : {"problem", "problem_sha256", "solver", "options", "status", "message", "summary", "events",
-                        "series"})
+  for (const char* k : {"problem", "problem_sha256", "method", "options", "status", "message", "summary", "events",
+                        "series_id"})
     EXPECT_TRUE(r.contains(k)) << k;
+  EXPECT_FALSE(r.contains("series")) << "series go beside the results file, not into it";
   EXPECT_EQ(r["options"]["min_rcond"], 1e-3);  // defaults recorded
   for (const char* k : {"eps_mean", "eps_max", "beta_mean", "beta_max", "tau_norm_peak", "path_error_max",
                         "path_error_rms", "steps", "limit_violations", "time_per_step_us", "time_total_s"})
     EXPECT_TRUE(r["summary"].contains(k)) << k;
   for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(r["summary"]["time_per_step_us"].contains(k));
   const auto nodes = r["summary"]["nodes"].get<std::size_t>();
+  const fs::path series = dir_ / "r.series" / (r["series_id"].get<std::string>() + ".json");
+  ASSERT_TRUE(fs::exists(series)) << series;
+  const auto ser = nlohmann::json::parse(slurp(series));
   for (const char* k : {"t", "q", "qd", "qdd", "tau", "tau_norm", "eps", "beta", "x", "path_error"})
-    EXPECT_EQ(r["series"][k].size(), nodes) << k;
-  EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+    EXPECT_EQ(ser[k].size(), nodes) << k;
+  EXPECT_TRUE(no_temporaries(dir_));
+  EXPECT_TRUE(no_temporaries(dir_ / "r.series"));
+}
+
+TEST_F(Cli, SolverIsTheOldSpellingOfMethod) {
+  const fs::path a = dir_ / "a.json", b = dir_ / "b.json";
+  ASSERT_EQ(rrbench("run -p paper-3r -s hs-pinv --out " + a.string()).status, 0);
+  ASSERT_EQ(rrbench("run -p paper-3r --method hs-pinv --out " + b.string()).status, 0);
+  const auto ja = nlohmann::json::parse(slurp(a)), jb = nlohmann::json::parse(slurp(b));
+  EXPECT_EQ(ja["runs"][0]["method"], "hs-pinv");
+  EXPECT_EQ(ja["runs"][0]["summary"]["tau_norm_peak"], jb["runs"][0]["summary"]["tau_norm_peak"]);
+}
+
+// The CSV export: one row per run, a column per option, every summary field, provenance; checked
+// against the results file it came from.
+TEST_F(Cli, ExportWritesOneFlatRowPerRun) {
+  const fs::path out = dir_ / "r.json", csv = dir_ / "r.csv";
+  ASSERT_EQ(rrbench("run -p paper-3r -m hs-pinv -m tma:r=0.3 --out " + out.string()).status, 0);
+  const Output o = rrbench("export " + out.string() + " --csv " + csv.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  std::istringstream in(slurp(csv));
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 3u);  // header and two runs
+  const auto& h = rows[0];
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    return it == h.end() ? -1 : static_cast<int>(it - h.begin());
+  };
+  for (const char* c : {"problem", "dof", "method", "option.r", "option.min_rcond", "status", "tau_norm_peak",
+                        "beta_mean", "time_per_step_median_us", "provenance.git_commit", "provenance.cpu_model"})
+    EXPECT_GE(col(c), 0) << c;
+  const auto j = nlohmann::json::parse(slurp(out));
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& row = rows[i + 1];
+    ASSERT_EQ(row.size(), h.size());
+    EXPECT_EQ(row[col("method")], j["runs"][i]["method"].get<std::string>());
+    EXPECT_EQ(std::stod(row[col("tau_norm_peak")]), j["runs"][i]["summary"]["tau_norm_peak"].get<double>());
+  }
+  EXPECT_EQ(rows[1][col("option.r")], "");     // hs-pinv has no r
+  EXPECT_EQ(std::stod(rows[2][col("option.r")]), 0.3);
 }
 
 TEST_F(Cli, BadOptionExitsTwoAndWritesNothing) {
   const fs::path out = dir_ / "r.json";
   const Output o = rrbench("run -s hs-pinv:bogus=1 --out " + out.string());
   EXPECT_EQ(o.status, 2) << o.text;
-  EXPECT_NE(o.text.find("command line: -s hs-pinv:bogus=1: expected"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("command line: -m hs-pinv:bogus=1: expected"), std::string::npos) << o.text;
   EXPECT_FALSE(fs::exists(out));
   const Output unknown = rrbench("run -s no-such-method --out " + out.string());
   EXPECT_EQ(unknown.status, 2) << unknown.text;
@@ -121,6 +179,10 @@ TEST_F(Cli, SameRunTwiceGivesIdenticalResultsButTimings) {
   const auto jb = without_timings(nlohmann::json::parse(slurp(b)));
   EXPECT_EQ(ja.dump(), jb.dump());
   EXPECT_EQ(ja["runs"].size(), 6u);
+  for (const auto& r : ja["runs"]) {  // and the series beside them
+    const std::string id = r["series_id"].get<std::string>() + ".json";
+    EXPECT_EQ(slurp(dir_ / "a.series" / id), slurp(dir_ / "b.series" / id)) << id;
+  }
 }
 
 TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
@@ -152,7 +214,7 @@ TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
     EXPECT_EQ(j["runs"].size(), 6u);
   }
   for (const auto& r : j["runs"]) EXPECT_EQ(r["summary"]["steps"].get<int>() + 1, r["summary"]["nodes"].get<int>());
-  EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+  EXPECT_TRUE(no_temporaries(dir_));
 }
 
 }  // namespace

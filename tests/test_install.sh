@@ -13,7 +13,7 @@ list=$("$tmp/example/my-bench" list)
 grep -q "example-damped-pinv  \[approximate tracking\]" <<<"$list" || { echo "method not listed"; exit 1; }
 grep -q "lambda = 0.05" <<<"$list" || { echo "option default not listed"; exit 1; }
 grep -q "hs-pinv" <<<"$list" || { echo "suite methods missing"; exit 1; }
-"$tmp/example/my-bench" run -p paper-3r -s example-damped-pinv:lambda=0.01 -s hs-pinv --out "$tmp/r.json" >"$tmp/table.md"
+"$tmp/example/my-bench" run -p paper-3r -m example-damped-pinv:lambda=0.01 -m hs-pinv --out "$tmp/r.json" >"$tmp/table.md"
 grep -q "| paper-3r | example-damped-pinv:lambda=0.01 | ok |" "$tmp/table.md" || { cat "$tmp/table.md"; exit 1; }
 grep -q '"lambda": 0.01' "$tmp/r.json" || { echo "options not recorded"; exit 1; }
 # The same suites run through the example's executable: "*" takes the out-of-tree method too, from

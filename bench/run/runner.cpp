@@ -32,13 +32,11 @@ RunRecord run_whole_path(const Problem& p, PathMethod& method, const RolloutOpti
   using Clock = std::chrono::steady_clock;
   PathContext context;
   context.rollout_local = [&p](const std::string& text) {
-    const MethodSpec spec = parse_method_spec(text, "ipopt-inf-global", "init");
+    const MethodSpec spec = parse_method_spec(text, "whole-path method", "its initialising method " + text);
+    if (!make_method(spec).method) return Trajectory{};
     RolloutOptions o;
     o.record_series = true;
-    MadeMethod m = make_method(spec);
-    if (!m.method) return Trajectory{};
-    m.method->reset(p);
-    const RunRecord r = rollout(p, *m.method, o);
+    const RunRecord r = run_local(p, spec, o);
     return r.status == Status::ok ? trajectory_of(r.series) : Trajectory{};
   };
   const auto t0 = Clock::now();

@@ -1,7 +1,7 @@
 # An out-of-tree project with a method of its own, run through the suite's command line.
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=<where rrbench is installed> && cmake --build build
 #   build/my-bench list            # the suite's methods and this one
-#   build/my-bench run -s example-damped-pinv -s hs-pinv
+#   build/my-bench run -m example-damped-pinv -m hs-pinv
 cmake_minimum_required(VERSION 3.25)
 project(custom_method LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)

@@ -1,0 +1,241 @@
+// The results format (bench/record/): every field of a RunRecord survives writing and reading back,
+// series go beside the results file and come back, schema version 1 files still read, and what the
+// reader refuses it refuses naming the file and the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bench/record/csv.hpp"
+#include "bench/record/results_io.hpp"
+#include "bench/run/runner.hpp"
+#include "problems/io/problem_file.hpp"
+
+namespace rrb {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A record with every field set to a value unlike its default.
+RunRecord full_record() {
+  RunRecord r;
+  r.problem = "p";
+  r.problem_sha256 = std::string(64, 'c');
+  r.dof = 3;
+  r.method = "tma";
+  r.label = "tma:r=0.3";
+  r.kind = RunKind::whole_path;
+  r.options = {{"r", 0.3}, {"pairs", "consecutive"}, {"max_iterations", 7}, {"warm", true}};
+  r.repeat = 4;
+  r.status = Status::not_converged;
+  r.message = "t = 0.1 s: why";
+  r.summary = {0.1, 0.2, 0.3, 0.4, 0.5, 1e-9, 2e-10, 11, 12, 2, {1.5, 2.5, 3.5}, 0.25, 0.01, 0.02, 0.03};
+  r.counters = {{"modifications", 3}, {"init", "hs-pinv"}};
+  r.events = {{0.05, "plan", {{"pairs", {{0, 1}}}}}, {0.07, "modification", {{"converged", false}}}};
+  r.start_optimisation = {{"objective", "beta0"}, {"value_chosen", 0.16}};
+  r.cell = CellInfo{std::string(64, 'a'), "paper", 5, true, 60.0};
+  r.program_version = "0.1.0+abc";
+  r.provenance = {{"version", "0.1.0"}, {"git_commit", "abc"}};
+  r.wall_s = 1.25;
+  r.jobs = 2;
+  r.timing_comparable = false;
+  return r;
+}
+
+Series small_series(int n, int nodes) {
+  Series s;
+  for (int k = 0; k < nodes; ++k) {
+    s.t.push_back(0.01 * k);
+    s.eps.push_back(0.1 + k);
+    s.beta.push_back(0.2 + k);
+    s.path_error.push_back(1e-12 * k);
+  }
+  s.q = Eigen::MatrixXd::Random(n, nodes);
+  s.qd = Eigen::MatrixXd::Random(n, nodes);
+  s.qdd = Eigen::MatrixXd::Random(n, nodes);
+  s.tau = Eigen::MatrixXd::Random(n, nodes);
+  s.tau_norm = Eigen::MatrixXd::Random(n, nodes);
+  s.x = Eigen::MatrixXd::Random(2, nodes);
+  return s;
+}
+
+void expect_same(const RunRecord& a, const RunRecord& b) {
+  EXPECT_EQ(a.problem, b.problem);
+  EXPECT_EQ(a.problem_sha256, b.problem_sha256);
+  EXPECT_EQ(a.dof, b.dof);
+  EXPECT_EQ(a.method, b.method);
+  EXPECT_EQ(a.label, b.label);
+  EXPECT_EQ(a.kind, b.kind);
+  EXPECT_EQ(a.options, b.options);
+  EXPECT_EQ(a.repeat, b.repeat);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.message, b.message);
+  EXPECT_EQ(a.measured, b.measured);
+  const RunSummary &s = a.summary, &t = b.summary;
+  for (auto [x, y] : {std::pair{s.eps_mean, t.eps_mean}, {s.eps_max, t.eps_max}, {s.beta_mean, t.beta_mean},
+                      {s.beta_max, t.beta_max}, {s.tau_norm_peak, t.tau_norm_peak},
+                      {s.path_error_max, t.path_error_max}, {s.path_error_rms, t.path_error_rms},
+                      {s.time_per_step.median_us, t.time_per_step.median_us},
+                      {s.time_per_step.p95_us, t.time_per_step.p95_us}, {s.time_per_step.max_us, t.time_per_step.max_us},
+                      {s.runner_overhead_per_step_us, t.runner_overhead_per_step_us}, {s.setup_s, t.setup_s},
+                      {s.time_per_path_s, t.time_per_path_s}, {s.time_total_s, t.time_total_s}})
+    EXPECT_EQ(x, y);
+  EXPECT_EQ(s.steps, t.steps);
+  EXPECT_EQ(s.nodes, t.nodes);
+  EXPECT_EQ(s.limit_violations, t.limit_violations);
+  EXPECT_EQ(a.counters, b.counters);
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    EXPECT_EQ(a.events[i].t, b.events[i].t);
+    EXPECT_EQ(a.events[i].type, b.events[i].type);
+    EXPECT_EQ(a.events[i].data, b.events[i].data);
+  }
+  EXPECT_EQ(a.start_optimisation, b.start_optimisation);
+  ASSERT_EQ(a.cell.has_value(), b.cell.has_value());
+  if (a.cell) {
+    EXPECT_EQ(a.cell->key, b.cell->key);
+    EXPECT_EQ(a.cell->suite, b.cell->suite);
+    EXPECT_EQ(a.cell->index, b.cell->index);
+    EXPECT_EQ(a.cell->series, b.cell->series);
+    EXPECT_EQ(a.cell->time_limit_s, b.cell->time_limit_s);
+  }
+  EXPECT_EQ(a.program_version, b.program_version);
+  EXPECT_EQ(a.provenance, b.provenance);
+  EXPECT_EQ(a.wall_s, b.wall_s);
+  EXPECT_EQ(a.jobs, b.jobs);
+  EXPECT_EQ(a.timing_comparable, b.timing_comparable);
+  EXPECT_EQ(a.series_id, b.series_id);
+  ASSERT_EQ(a.series.t.size(), b.series.t.size());
+  if (!a.series.empty()) {
+    EXPECT_EQ(a.series.t, b.series.t);
+    EXPECT_EQ(a.series.eps, b.series.eps);
+    EXPECT_EQ(a.series.beta, b.series.beta);
+    EXPECT_EQ(a.series.path_error, b.series.path_error);
+    for (auto [x, y] : {std::pair{&a.series.q, &b.series.q}, {&a.series.qd, &b.series.qd},
+                        {&a.series.qdd, &b.series.qdd}, {&a.series.tau, &b.series.tau},
+                        {&a.series.tau_norm, &b.series.tau_norm}, {&a.series.x, &b.series.x}})
+      EXPECT_EQ(*x, *y);
+  }
+}
+
+class Record : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rrb_record_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST(RecordJson, EveryFieldRoundTrips) {
+  const RunRecord r = full_record();
+  const nlohmann::json j = run_to_json(r);
+  expect_same(r, run_from_json(JsonField(j, "mem")));
+  // Inline series (between processes) round-trip too, bit for bit (doubles are written exactly).
+  RunRecord s = r;
+  s.series = small_series(3, 5);
+  expect_same(s, run_from_json(JsonField(run_to_json(s, true), "mem")));
+  // A run that measured nothing has no summary, and reads back as such.
+  RunRecord c = r;
+  c.measured = false;
+  c.status = Status::crash;
+  c.summary = RunSummary{};
+  const nlohmann::json cj = run_to_json(c);
+  EXPECT_FALSE(cj.contains("summary"));
+  expect_same(c, run_from_json(JsonField(cj, "mem")));
+}
+
+TEST_F(Record, ARealRunRoundTripsThroughAFileWithItsSeriesBeside) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  RolloutOptions o;
+  o.record_series = true;
+  RunRecord r = execute_run(p, MethodSpec{"tma", "tma", {}}, o);
+  ASSERT_FALSE(r.series.empty());
+  const RunRecord before = r;
+  const std::string file = (dir_ / "r.json").string();
+  store_series(file, r);
+  EXPECT_TRUE(r.series.empty());
+  EXPECT_TRUE(is_sha256_hex(r.series_id));
+  write_results_file(file, new_document({r}));
+  const ResultsDocument summaries = read_results_file(file);
+  ASSERT_EQ(summaries.runs.size(), 1u);
+  EXPECT_TRUE(summaries.runs[0].series.empty());
+  const ResultsDocument full = read_results_file(file, /*with_series=*/true);
+  RunRecord expected = before;
+  expected.series_id = r.series_id;
+  expected.step_time_us.clear();
+  expect_same(expected, full.runs[0]);
+  // Copied to another results file's folder for a merge, it reads back the same there.
+  const std::string other = (dir_ / "m.json").string();
+  copy_series(file, other, summaries.runs[0]);
+  write_results_file(other, new_document({summaries.runs[0]}));
+  expect_same(expected, read_results_file(other, true).runs[0]);
+  // A missing series file leaves the run without series, not an error.
+  fs::remove_all(series_folder(file));
+  EXPECT_TRUE(read_results_file(file, true).runs[0].series.empty());
+}
+
+TEST_F(Record, SchemaVersionOneStillReads) {
+  // Version 1: "solver" for the method, series inline.
+  RunRecord r = full_record();
+  r.series = small_series(3, 4);
+  nlohmann::json run = run_to_json(r, true);
+  run["solver"] = run["method"];
+  run.erase("method");
+  const nlohmann::json doc = {{"schema_version", 1}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
+  const std::string file = (dir_ / "v1.json").string();
+  std::ofstream(file) << doc.dump();
+  const ResultsDocument d = read_results_file(file);
+  EXPECT_EQ(d.schema_version, 1);
+  ASSERT_EQ(d.runs.size(), 1u);
+  expect_same(r, d.runs[0]);
+  // Written again, it is version 2.
+  write_results_file(file, d);
+  std::ifstream in(file);
+  const auto back = nlohmann::json::parse(in);
+  EXPECT_EQ(back["schema_version"], kSchemaVersion);
+  EXPECT_EQ(back["runs"][0]["method"], "tma");
+  EXPECT_FALSE(back["runs"][0].contains("solver"));
+}
+
+TEST(RecordJson, RefusalsNameTheField) {
+  const nlohmann::json good = run_to_json(full_record());
+  const std::vector<std::pair<std::string, nlohmann::json>> bad = {
+      {"/method", nullptr},
+      {"/status", "finished"},
+      {"/cell/key", "0123"},
+      {"/series_id", "../../etc/passwd"},
+      {"/summary/steps", -1},
+      {"/options", "r=0.3"},
+      {"/kind", "remote"},
+  };
+  for (const auto& [pointer, value] : bad) {
+    nlohmann::json j = good;
+    j[nlohmann::json::json_pointer(pointer)] = value;
+    try {
+      run_from_json(JsonField(j, "f.json", "/runs/3"));
+      ADD_FAILURE() << pointer << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.pointer(), "/runs/3" + pointer) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("f.json: /runs/3" + pointer, 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(RecordCsv, FieldsWithCommasQuotesAndNewlinesAreQuoted) {
+  EXPECT_EQ(csv_field("plain"), "plain");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(csv_field("two\nlines"), "\"two\nlines\"");
+  RunRecord r = full_record();
+  r.message = "a, \"quoted\"\nmessage";
+  const std::string csv = runs_csv({r}, nlohmann::json::object());
+  EXPECT_NE(csv.find(csv_field(r.message)), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rrb
