@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace rrb {
@@ -52,6 +54,27 @@ struct OptionDoc {
 
 using OptionText = std::map<std::string, std::string>;  // name -> value as written
 
+// Name <-> value table of an enum-like option, in the order `rrbench list` shows the names.
+template <class E>
+using ChoiceTable = std::vector<std::pair<std::string, E>>;
+
+// The name of `value` in `table` (every value of an option's enum must be in its table).
+template <class E>
+const std::string& choice_name(const ChoiceTable<E>& table, E value) {
+  for (const auto& entry : table)
+    if (entry.second == value) return entry.first;
+  throw std::logic_error("an enum value missing from its option table");
+}
+
+// The value named `text` in `table`; an unknown name is an OptionError listing the valid ones.
+template <class E>
+E parse_choice(const ChoiceTable<E>& table, const std::string& text, const std::string& option,
+               const std::string& accepted) {
+  for (const auto& [name, value] : table)
+    if (name == text) return value;
+  throw OptionError(option, "one of " + accepted, text);
+}
+
 namespace detail {
 // Whole-text numbers: "0.5x" or "" is an OptionError naming the option.
 double parse_real_text(const std::string& name, const std::string& text, const std::string& range);
@@ -89,6 +112,20 @@ class OptionBinder {
         },
         [field](const O& o) { return nlohmann::json(o.*field); });
   }
+  // An enum field named by a table {{"name", E::value}, ...}: the text is matched once, at parse
+  // time (an unknown name lists the valid ones), and the JSON record is the value's name.
+  template <class E>
+    requires std::is_enum_v<E>
+  void choice(const char* name, E O::*field, const char* doc, ChoiceTable<E> table) {
+    std::string accepted;
+    for (const auto& [text, value] : table) accepted += (accepted.empty() ? "" : " | ") + text;
+    add(name, "choice", accepted, doc,
+        [field, table, accepted, n = std::string(name)](O& o, const std::string& text) {
+          o.*field = parse_choice(table, text, n, accepted);
+        },
+        [field, table](const O& o) { return nlohmann::json(choice_name(table, o.*field)); });
+  }
+  // A string field with a fixed set of values (for a value that is itself a name, e.g. a method's).
   void choice(const char* name, std::string O::*field, const char* doc,
               std::vector<std::string> choices) {
     std::string accepted;

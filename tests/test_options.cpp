@@ -75,6 +75,35 @@ TEST(Options, BadValuesAreNamed) {
   EXPECT_EQ(error_of({{"r", "0.5"}, {"k", "0.95"}}), "");
 }
 
+// An enum-like option: parsed once by its name table, recorded by name.
+enum class Shape { line, circle, spline };
+struct EnumOptions {
+  Shape shape = Shape::circle;
+  static void declare(OptionBinder<EnumOptions>& b) {
+    b.choice("shape", &EnumOptions::shape, "path shape",
+             ChoiceTable<Shape>{{"line", Shape::line}, {"circle", Shape::circle}, {"spline", Shape::spline}});
+  }
+};
+
+TEST(Options, EnumChoiceParsesByNameAndRecordsTheName) {
+  OptionBinder<EnumOptions> b;
+  EnumOptions::declare(b);
+  EXPECT_EQ(b.parse({}).shape, Shape::circle);
+  EXPECT_EQ(b.to_json(b.parse({})), nlohmann::json({{"shape", "circle"}}));
+  const EnumOptions o = b.parse({{"shape", "spline"}});
+  EXPECT_EQ(o.shape, Shape::spline);
+  EXPECT_EQ(b.to_json(o)["shape"], "spline");
+  ASSERT_EQ(b.docs().size(), 1u);
+  EXPECT_EQ(b.docs()[0].default_value, "\"circle\"");
+  EXPECT_EQ(b.docs()[0].accepted, "line | circle | spline");
+  try {
+    b.parse({{"shape", "arc"}});
+    ADD_FAILURE() << "an unknown name must throw";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(std::string(e.what()), "option shape: expected one of line | circle | spline, found arc");
+  }
+}
+
 TEST(Options, SplitMethodSpec) {
   const auto [name, opts] = split_method_spec("tma:r=0.3,k=0.95");
   EXPECT_EQ(name, "tma");

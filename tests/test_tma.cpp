@@ -172,5 +172,27 @@ TEST(Tma, StretchedArmIsReportedSingular) {
   EXPECT_TRUE(std::isfinite(r.summary.tau_norm_peak));
 }
 
+TEST(Tma, OptionsNameTheJTestAsEveryMethodAndRecordChoicesByName) {
+  // min_rcond is the test on sigma_min / sigma_max of J, as in every other method; eq. 7 has its own.
+  const MadeMethod m = method_registry().make("tma", {});
+  EXPECT_EQ(m.options["min_rcond"], 1e-3);
+  EXPECT_EQ(m.options["eq7_min_rcond"], 1e-5);
+  EXPECT_FALSE(m.options.contains("min_rcond_j"));
+  EXPECT_EQ(m.options["pairs"], "best-rcond");
+  EXPECT_EQ(m.options["select"], "worst");
+  EXPECT_EQ(m.options["step"], "min-change");
+  EXPECT_EQ(m.options["on_not_converged"], "accept");
+  const MadeMethod e = method_registry().make("tma", {{"pairs", "extremes"}, {"step", "min-norm"}});
+  EXPECT_EQ(e.options["pairs"], "extremes");
+  EXPECT_EQ(e.options["step"], "min-norm");
+  try {
+    method_registry().make("tma", {{"select", "largest"}});
+    ADD_FAILURE() << "an unknown name must fail at parse time";
+  } catch (const OptionError& err) {
+    EXPECT_NE(std::string(err.what()).find("max | worst"), std::string::npos) << err.what();
+  }
+  EXPECT_THROW(method_registry().make("tma", {{"min_rcond_j", "1e-3"}}), OptionError);
+}
+
 }  // namespace
 }  // namespace rrb

@@ -21,22 +21,27 @@
 #include <vector>
 
 #include "solvers/backends/ipopt_adapter.hpp"
+#include "solvers/backends/ipopt_options.hpp"
 #include "solvers/method.hpp"
 #include "solvers/kernels/transcription.hpp"
 
 namespace rrb {
 namespace {
 
-struct IpoptInfGlobalOptions {
+enum class HessianKind { lbfgs, exact };
+const ChoiceTable<PathObjective> kObjectives{{"peak", PathObjective::peak},
+                                             {"sum-squares", PathObjective::sum_squares}};
+const ChoiceTable<HessianKind> kHessians{{"lbfgs", HessianKind::lbfgs}, {"exact", HessianKind::exact}};
+
+// tol, max_iter and linear_solver: IpoptOptions (defaults 1e-8, 3000, mumps).
+struct IpoptInfGlobalOptions : IpoptOptions {
+  IpoptInfGlobalOptions() : IpoptOptions{1e-8, 3000} {}
   int nodes = 100;                          // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
-  std::string objective = "peak";           // peak: max |tau'| (epigraph); sum-squares: sum of |tau'|^2
+  PathObjective objective = PathObjective::peak;  // peak: max |tau'| (epigraph); sum-squares: sum of |tau'|^2
   std::string init = "hs-min-torque-range";  // local method whose rollout starts the solve ("none": q0)
-  double tol = 1e-8;                        // Ipopt tol (and constr_viol_tol)
-  int max_iter = 3000;                      // Ipopt max_iter
   double max_cpu_time = 600.0;              // s, Ipopt max_cpu_time
-  std::string linear_solver = "mumps";      // Ipopt linear_solver
   int print_level = 0;                      // Ipopt print_level (0: silent)
-  std::string hessian = "lbfgs";            // lbfgs: Ipopt's limited-memory approximation; exact
+  HessianKind hessian = HessianKind::lbfgs;  // lbfgs: Ipopt's limited-memory approximation; exact
 
   static void declare(OptionBinder<IpoptInfGlobalOptions>& b) {
     b.integer("nodes", &IpoptInfGlobalOptions::nodes,
@@ -45,24 +50,20 @@ struct IpoptInfGlobalOptions {
               0, 100000);
     b.choice("objective", &IpoptInfGlobalOptions::objective,
              "peak: minimise max |tau'| over the nodes; sum-squares: minimise the sum over nodes of |tau'|^2",
-             {"peak", "sum-squares"});
+             kObjectives);
     b.choice("init", &IpoptInfGlobalOptions::init,
              "local method whose rollout initialises the solve (falls back to hs-pinv, then to q0 carried "
              "along the path); none: q0 carried along the path",
              {"hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma",
               "none"});
-    b.real("tol", &IpoptInfGlobalOptions::tol, "Ipopt convergence tolerance (tol, constr_viol_tol)",
-           Range::open(0.0, 1.0));
-    b.integer("max_iter", &IpoptInfGlobalOptions::max_iter, "Ipopt iteration cap", 1, 1000000);
+    declare_ipopt_options(b, "Ipopt iteration cap", 1000000);
     b.real("max_cpu_time", &IpoptInfGlobalOptions::max_cpu_time, "Ipopt CPU-time limit in seconds",
            Range::positive());
-    b.choice("linear_solver", &IpoptInfGlobalOptions::linear_solver,
-             "Ipopt's linear solver (Debian's Ipopt is built with MUMPS)", {"mumps", "ma27", "ma57", "pardiso"});
     b.integer("print_level", &IpoptInfGlobalOptions::print_level, "Ipopt print_level (0: silent)", 0, 12);
     b.choice("hessian", &IpoptInfGlobalOptions::hessian,
              "Hessian of the Lagrangian: lbfgs (Ipopt's limited-memory quasi-Newton) or exact (second "
              "derivatives by forward-over-forward differentiation)",
-             {"lbfgs", "exact"});
+             kHessians);
   }
 };
 
@@ -133,10 +134,10 @@ class IpoptInfGlobal final : public PathMethod {
 
   PathResult solve(const Problem& p, const PathContext& context) override {
     PathResult res;
-    const PathObjective objective = options_.objective == "peak" ? PathObjective::peak : PathObjective::sum_squares;
     std::unique_ptr<Transcription> tr;
     try {
-      tr = std::make_unique<Transcription>(p, options_.nodes, objective, options_.hessian == "exact");
+      tr = std::make_unique<Transcription>(p, options_.nodes, options_.objective,
+                                          options_.hessian == HessianKind::exact);
     } catch (const std::exception& e) {
       res.status = Status::solver_error;
       res.message = std::string("transcription: ") + e.what();
@@ -168,12 +169,8 @@ class IpoptInfGlobal final : public PathMethod {
     NlpProblem nlp = tr->nlp();
     nlp.x0 = tr->pack(q_init);
     const double initial_peak = tr->peak(nlp.x0);
-    IpoptSettings st;
-    st.tol = options_.tol;
-    st.constr_viol_tol = options_.tol;
-    st.max_iter = options_.max_iter;
+    IpoptSettings st = ipopt_settings(options_);
     st.max_cpu_time = options_.max_cpu_time;
-    st.linear_solver = options_.linear_solver;
     st.print_level = options_.print_level;
     // Ipopt picks the adaptive barrier update with L-BFGS and the monotone one with an exact Hessian;
     // measured on paper-3r, the exact Hessian needs the adaptive one too (monotone: about twice the

@@ -1,4 +1,4 @@
-// ipopt-inf-local: the local infinity-norm problem (methods.md, "Infinity-norm formulations") at
+// ipopt-inf-local: the local infinity-norm problem (docs/methods.md, "Infinity-norm formulations") at
 // every RK4 stage, solved by Ipopt through its adapter:
 //   min_{q_ddot, t} t   s.t.  J q_ddot = b,  -t <= tau'_i <= t,  tau = M q_ddot + h.
 // With tau' split by sign (tau / tau_max above zero, tau / |tau_min| below) the bounds are linear:
@@ -6,25 +6,21 @@
 // so this is a linear programme in n + 1 unknowns; derivatives are exact and constant.
 #include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/backends/ipopt_adapter.hpp"
+#include "solvers/backends/ipopt_options.hpp"
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
 namespace {
 
-struct IpoptInfLocalOptions {
-  double tol = 1e-10;                   // Ipopt tol (and constr_viol_tol)
-  int max_iter = 200;                   // Ipopt max_iter per stage
-  std::string linear_solver = "mumps";  // Ipopt linear_solver
+// tol, max_iter (per stage) and linear_solver: IpoptOptions.
+struct IpoptInfLocalOptions : IpoptOptions {
+  IpoptInfLocalOptions() : IpoptOptions{1e-10, 200} {}
   bool warm_start = true;               // start each stage from the previous stage's primal-dual point
   double min_rcond = 1e-3;              // J counts as singular below this sigma_min / sigma_max
 
   static void declare(OptionBinder<IpoptInfLocalOptions>& b) {
-    b.real("tol", &IpoptInfLocalOptions::tol, "Ipopt convergence tolerance (tol, constr_viol_tol)",
-           Range::open(0.0, 1.0));
-    b.integer("max_iter", &IpoptInfLocalOptions::max_iter, "Ipopt iteration cap per stage", 1, 100000);
-    b.choice("linear_solver", &IpoptInfLocalOptions::linear_solver,
-             "Ipopt's linear solver (Debian's Ipopt is built with MUMPS)", {"mumps", "ma27", "ma57", "pardiso"});
+    declare_ipopt_options(b, "Ipopt iteration cap per stage", 100000);
     b.boolean("warm_start", &IpoptInfLocalOptions::warm_start,
               "warm-start each stage from the previous stage's primal-dual point");
     b.real("min_rcond", &IpoptInfLocalOptions::min_rcond,
@@ -74,11 +70,7 @@ class IpoptInfLocal final : public LocalMethod {
 
  private:
   static IpoptSettings settings(const Options& o) {
-    IpoptSettings st;
-    st.tol = o.tol;
-    st.constr_viol_tol = o.tol;
-    st.max_iter = o.max_iter;
-    st.linear_solver = o.linear_solver;
+    IpoptSettings st = ipopt_settings(o);
     st.warm_start = o.warm_start;
     // Ipopt loosens every bound by 1e-8 (relative) by default, which lets t sit up to ~1.5e-8 off
     // the LP's optimum whatever the tolerance; the LP's bounds are exact, so keep them so.

@@ -1,27 +1,15 @@
-// nlopt-inf-local: the local infinity-norm problem (methods.md, "Infinity-norm formulations") at
+// nlopt-inf-local: the local infinity-norm problem (docs/methods.md, "Infinity-norm formulations") at
 // every RK4 stage, solved by NLopt through its adapter; the same LP as ipopt-inf-local (InfNormLp):
 //   x = (q_ddot, t):  min t  s.t.  J q_ddot = b,
 //                     M_i q_ddot - tau_max_i t <= -h_i,   -M_i q_ddot - |tau_min_i| t <= h_i,   t >= 0.
 //
-// Algorithm: LD_SLSQP (Kraft's sequential least-squares QP). Of NLopt's algorithms only SLSQP,
-// COBYLA, ISRES and the AUGLAG family accept equality constraints. ISRES is a stochastic global
-// search that needs finite bounds on every variable; AUGLAG moves the constraints into a penalty, so
-// J q_ddot = b holds only as far as the penalty has converged; COBYLA builds linear models from
-// function values alone, ignoring the exact (constant) derivatives we have, and converges only as
-// its trust radius shrinks. SLSQP takes the derivatives, and each of its steps solves a QP whose
-// constraints are the linearised ones, which for an LP are the constraints themselves: every
-// iterate satisfies J q_ddot = b to rounding from a start that does, and once the QP's active set
-// is the optimal one (n - 1 torque rows with the two task rows) the step lands on that vertex to
-// rounding, whatever the quasi-Newton matrix. Measured on paper-3r (defaults otherwise): SLSQP
-// runs the whole path at ~5.6 evaluations a stage and matches a vertex enumeration to 1e-13;
-// COBYLA (offered for comparison) leaves the task by 4e-3 at t = 0.12 s and the run stops there;
-// LD_AUGLAG (local LD_LBFGS) fails at the first stage and LD_AUGLAG_EQ (local SLSQP) runs out of
-// evaluations at t = 0.07 s. Scaling the objective up (to make one QP step reach the vertex) makes
-// SLSQP's line search roundoff-limited, so t is left in its natural units.
-// Termination is NLopt's (xtol_rel, ftol_rel between successive line-search points), with no
-// polishing: at 300 random states of each test chain, xtol_rel = 1e-10, ftol_rel = 1e-12 stopped one
-// chain-8 solve 2e-4 above the optimum; the defaults 1e-12, 1e-14 matched all 900 to 3e-11, for
-// about one evaluation more per stage.
+// The file exists to compare a second, derivative-based NLP library with Ipopt and the dense simplex
+// on the same LP. The algorithm is LD_SLSQP: of NLopt's algorithms that accept equality constraints
+// it is the one that uses the exact (constant) derivatives and keeps J q_ddot = b to rounding at
+// every iterate, since its QP subproblem's linearised constraints are the LP's own. LN_COBYLA is
+// offered for comparison only. Termination is NLopt's (xtol_rel, ftol_rel), without polishing, and
+// the tolerances are tight on purpose. Why the other algorithms do not fit, and the measurements
+// behind the defaults: docs/performance-inf-local.md.
 #include <cmath>
 #include <limits>
 
@@ -33,9 +21,13 @@
 namespace rrb {
 namespace {
 
+enum class NloptAlgorithm { slsqp, cobyla };
+const ChoiceTable<NloptAlgorithm> kNloptAlgorithms{{"LD_SLSQP", NloptAlgorithm::slsqp},
+                                                   {"LN_COBYLA", NloptAlgorithm::cobyla}};
+
 struct NloptInfLocalOptions {
-  std::string algorithm = "LD_SLSQP";  // NLopt algorithm (one that takes equality constraints)
-  double xtol_rel = 1e-12;             // NLopt xtol_rel (tight on purpose, see the top)
+  NloptAlgorithm algorithm = NloptAlgorithm::slsqp;  // NLopt algorithm (one that takes equality constraints)
+  double xtol_rel = 1e-12;             // NLopt xtol_rel (tight on purpose: docs/performance-inf-local.md)
   double ftol_rel = 1e-14;             // NLopt ftol_rel
   int maxeval = 500;                   // NLopt maxeval per stage (objective evaluations)
   bool warm_start = true;              // start from the previous stage's solution when it is the better start
@@ -44,8 +36,8 @@ struct NloptInfLocalOptions {
   static void declare(OptionBinder<NloptInfLocalOptions>& b) {
     b.choice("algorithm", &NloptInfLocalOptions::algorithm,
              "NLopt algorithm that takes equality constraints; LN_COBYLA is for comparison and leaves the "
-             "task within a fraction of a second (a not_converged status), see the source",
-             {"LD_SLSQP", "LN_COBYLA"});
+             "task within a fraction of a second (a not_converged status), see docs/performance-inf-local.md",
+             kNloptAlgorithms);
     b.real("xtol_rel", &NloptInfLocalOptions::xtol_rel, "NLopt relative tolerance on x (xtol_rel)",
            Range::open(0.0, 1.0));
     b.real("ftol_rel", &NloptInfLocalOptions::ftol_rel, "NLopt relative tolerance on t (ftol_rel)",
@@ -162,7 +154,7 @@ class NloptInfLocal final : public LocalMethod {
  private:
   static NloptSettings settings(const Options& o) {
     NloptSettings st;
-    st.algorithm = o.algorithm;
+    st.algorithm = choice_name(kNloptAlgorithms, o.algorithm);
     st.xtol_rel = o.xtol_rel;
     st.ftol_rel = o.ftol_rel;
     st.maxeval = o.maxeval;

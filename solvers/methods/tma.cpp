@@ -16,6 +16,17 @@
 namespace rrb {
 namespace {
 
+// The enum-like options, each with its name table (the names users type and results record).
+enum class PairRule { best_rcond, consecutive, extremes };
+enum class SelectRule { max, worst };
+enum class StepRule { min_change, min_norm };
+enum class OnNotConverged { accept, fail };
+const ChoiceTable<PairRule> kPairRules{
+    {"best-rcond", PairRule::best_rcond}, {"consecutive", PairRule::consecutive}, {"extremes", PairRule::extremes}};
+const ChoiceTable<SelectRule> kSelectRules{{"max", SelectRule::max}, {"worst", SelectRule::worst}};
+const ChoiceTable<StepRule> kStepRules{{"min-change", StepRule::min_change}, {"min-norm", StepRule::min_norm}};
+const ChoiceTable<OnNotConverged> kOnNotConverged{{"accept", OnNotConverged::accept}, {"fail", OnNotConverged::fail}};
+
 struct TmaOptions {
   double r = 0.23;             // band half-width (clearance index) of eq. 12; the paper's value
   // Reduction factor per loop iteration (the paper gives none). 0.96 gives the paper's 28 loop steps
@@ -25,17 +36,18 @@ struct TmaOptions {
   int max_iterations = 200;    // bound of the modification loop (the paper's largest count is 28)
   int stall_iterations = 20;   // the loop also stops when this many iterations bring it no closer to the band
   double eps_min = 1e-6;       // below this mean load there is nothing to distribute: minimum-norm, no plan
-  std::string pairs = "best-rcond";   // rule choosing the d torque pairs of eq. 13 (measured: README)
+  PairRule pairs = PairRule::best_rcond;  // rule choosing the d torque pairs of eq. 13 (docs/methods.md)
   double replan_rcond = 1e-3;  // in the band but eq. 7 this ill-conditioned: re-plan the relations from here
   // Which torque the loop modifies: max (the paper's eq. 14: the largest, scaled by k) or worst (the
   // torque farthest outside the band: scaled by k above it, by 1/k below it; but the largest by k
   // whenever the peak has grown past the loop's start, since the band is scale-free and raising
-  // torques could otherwise climb to huge, evenly shared loads). Measured: README.
-  std::string select = "worst";
-  std::string step = "min-change";      // eq. 17 for d > 1: min-norm solution, or min-norm change from the iterate
-  std::string on_not_converged = "accept";  // accept: keep the loop's best iterate, counted; fail: status not_converged
-  double min_rcond = 1e-5;     // eq. 7 (row-equilibrated) is singular below this reciprocal condition estimate
-  double min_rcond_j = 1e-3;   // J is singular when sigma_min / sigma_max falls below this (as hs-pinv)
+  // torques could otherwise climb to huge, evenly shared loads). Measured: docs/methods.md.
+  SelectRule select = SelectRule::worst;
+  StepRule step = StepRule::min_change;  // eq. 17 for d > 1: min-norm solution, or min-norm change from the iterate
+  // accept: keep the loop's best iterate, counted; fail: status not_converged
+  OnNotConverged on_not_converged = OnNotConverged::accept;
+  double min_rcond = 1e-3;       // J is singular when sigma_min / sigma_max falls below this (as hs-pinv)
+  double eq7_min_rcond = 1e-5;   // eq. 7 (row-equilibrated) is singular below this reciprocal condition estimate
 
   static void declare(OptionBinder<TmaOptions>& b) {
     b.real("r", &TmaOptions::r, "band half-width: (1-r) eps <= |tau'_i| <= (1+r) eps (eq. 12)", Range::open(0.0, 1.0));
@@ -50,7 +62,7 @@ struct TmaOptions {
     b.choice("pairs", &TmaOptions::pairs,
              "torque pairs of eq. 13: consecutive joints (i, i+1); extremes (largest with smallest |tau'*|); "
              "best-rcond (of all pairs when d = 1, else of those two sets, the one whose eq. 7 is best conditioned)",
-             {"best-rcond", "consecutive", "extremes"});
+             kPairRules);
     b.real("replan_rcond", &TmaOptions::replan_rcond,
            "re-plan the relations (without a modification) when eq. 7's reciprocal condition falls below this",
            Range::open(0.0, 1.0));
@@ -58,19 +70,19 @@ struct TmaOptions {
              "torque modified in each loop iteration: max = the largest |tau'| scaled by k (the paper's "
              "example, eq. 14); worst = the torque farthest outside the band, scaled by k if above it, 1/k if below "
              "(the largest by k while the peak exceeds the loop's starting peak)",
-             {"max", "worst"});
+             kSelectRules);
     b.choice("step", &TmaOptions::step,
              "eq. 15 has d - 1 free directions: min-norm takes its minimum-norm solution (eq. 17 as printed), "
              "min-change the minimum-norm change from the current iterate (the same when d = 1)",
-             {"min-change", "min-norm"});
+             kStepRules);
     b.choice("on_not_converged", &TmaOptions::on_not_converged,
              "a loop that hits its bound: accept its iterate closest to the band and count it (in the counters and "
              "the event), or fail the run with status not_converged",
-             {"accept", "fail"});
-    b.real("min_rcond_j", &TmaOptions::min_rcond_j,
+             kOnNotConverged);
+    b.real("min_rcond", &TmaOptions::min_rcond,
            "J counts as singular when sigma_min/sigma_max of J is below this (a kinematic singularity)",
            Range::open(0.0, 1.0));
-    b.real("min_rcond", &TmaOptions::min_rcond,
+    b.real("eq7_min_rcond", &TmaOptions::eq7_min_rcond,
            "reciprocal condition estimate of the row-equilibrated eq. 7 below which it is singular",
            Range::open(0.0, 1.0));
   }
@@ -148,7 +160,7 @@ class Tma final : public LocalMethod {
       ++modifications_;
       loop_iterations_ += iterations;
       if (!r.ok()) {
-        if (options_.on_not_converged == "fail") return r;
+        if (options_.on_not_converged == OnNotConverged::fail) return r;
         ++accepted_unconverged_;
       }
     }
@@ -211,7 +223,7 @@ class Tma final : public LocalMethod {
       cod_.compute(A15_);
       if (cod_.rank() < n + 2)
         return StepResult::failure(Status::singular, "eq. 15 is rank deficient in the modification loop");
-      if (options_.step == "min-norm") {
+      if (options_.step == StepRule::min_norm) {
         z_ = cod_.solve(rhs15_);  // minimum-norm solution (eq. 17)
       } else {
         // Minimum-norm change: z = z0 + A^+ (rhs - A z0), z0 the current iterate.
@@ -248,7 +260,7 @@ class Tma final : public LocalMethod {
   // The torque to modify and its factor (eq. 14: tau_j <- k tau_j).
   std::pair<Eigen::Index, double> select_torque(double peak0) const {
     Eigen::Index j = 0;
-    if (options_.select == "max" || tn_.cwiseAbs().maxCoeff() > peak0) {
+    if (options_.select == SelectRule::max || tn_.cwiseAbs().maxCoeff() > peak0) {
       tn_.cwiseAbs().maxCoeff(&j);
       return {j, options_.k};
     }
@@ -271,9 +283,9 @@ class Tma final : public LocalMethod {
     if (tau_ref_.cwiseAbs().minCoeff() == 0.0)
       return StepResult::failure(Status::singular, "a reference torque is zero: its ratio is undefined");
     candidates_.clear();
-    if (options_.pairs != "extremes") candidates_.push_back(consecutive_pairs());
-    if (options_.pairs != "consecutive") candidates_.push_back(extreme_pairs(n));
-    if (options_.pairs == "best-rcond" && d_ == 1) {
+    if (options_.pairs != PairRule::extremes) candidates_.push_back(consecutive_pairs());
+    if (options_.pairs != PairRule::consecutive) candidates_.push_back(extreme_pairs(n));
+    if (options_.pairs == PairRule::best_rcond && d_ == 1) {
       candidates_.clear();
       for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b) candidates_.push_back({{a, b}});
@@ -343,11 +355,11 @@ class Tma final : public LocalMethod {
 
   // [J; L M] q_ddot = [b; -L h] (eq. 7 with alpha = 0, B = I), rows scaled to unit norm.
   StepResult solve_eq7(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) {
-    if (const double rj = lq_.factorise(s.J); !(rj >= options_.min_rcond_j))
+    if (const double rj = lq_.factorise(s.J); !(rj >= options_.min_rcond))
       return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rj) + ")");
     const double rc = eq7_rcond(s);
     last_rcond_ = rc;
-    if (!(rc >= options_.min_rcond))
+    if (!(rc >= options_.eq7_min_rcond))
       return StepResult::failure(Status::singular, "eq. 7 is singular (reciprocal condition " + format_number(rc) +
                                                        "): a kinematic or dynamic singularity");
     qdd = lu_.solve(rhs7_);
