@@ -1,5 +1,5 @@
-// Direct transcription of a whole path (methods.md, "Infinity-norm formulations", "Whole path"): the
-// nonlinear programme that ipopt-inf-global hands to Ipopt, exposed here so that tests can check its
+// Direct transcription of a whole path (docs/methods.md, "Infinity-norm formulations", "Whole
+// path"): the nonlinear programme that ipopt-inf-global hands to Ipopt, exposed here so that tests can check its
 // derivatives and its grid.
 //
 // Grid. The path's breakpoints inside (0, duration) cut [0, duration] into segments, and every
@@ -45,7 +45,7 @@
 // variables u_e = tau_e / tau_max with the n equality rows tau_{e,i} / tau_max_i - u_{e,i} = 0, so
 // that the objective is separable with a diagonal Hessian and the ill-conditioned 1/h^2 coupling sits
 // in the exact constraint Jacobian: with the torques of q in the objective directly, L-BFGS has to
-// learn that coupling and stalls (measured on paper-3r: 3000 iterations without converging).
+// learn that coupling and stalls (docs/performance-inf-global.md).
 //
 // Derivatives: exact, by forward-mode differentiation (a one-direction dual number) of a templated
 // copy of the planar Newton-Euler recursion and of J(q)^T lambda; the tracking rows use

@@ -1,5 +1,5 @@
 // Weighted least torque under exact tracking, shared by hs-min-torque and hs-min-torque-range
-// (Hollerbach and Suh, 1987; methods.md, "Hollerbach-Suh local torque optimisation"):
+// (Hollerbach and Suh, 1987; docs/methods.md, "Hollerbach-Suh local torque optimisation"):
 //
 //     minimise |W (M q_ddot + h - c)|^2   subject to   J q_ddot = b,
 //

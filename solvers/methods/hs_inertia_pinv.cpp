@@ -1,5 +1,5 @@
 // hs-inertia-pinv: q_ddot = M^-1 J^T (J M^-1 J^T)^-1 b, the inertia-weighted pseudo-inverse
-// (Hollerbach and Suh, 1987; methods.md). It minimises q_ddot^T M q_ddot subject to J q_ddot = b.
+// (Hollerbach and Suh, 1987; docs/methods.md). It minimises q_ddot^T M q_ddot subject to J q_ddot = b.
 #include <Eigen/Cholesky>
 
 #include "solvers/kernels/linalg.hpp"

@@ -1,5 +1,5 @@
 // hs-min-torque: minimise |tau|^2 subject to J q_ddot = b, tau = M q_ddot + h (Hollerbach and Suh,
-// 1987; methods.md). The null-space least squares is shared with hs-min-torque-range.
+// 1987; docs/methods.md). The null-space least squares is shared with hs-min-torque-range.
 #include "solvers/method.hpp"
 #include "solvers/kernels/weighted_torque.hpp"
 

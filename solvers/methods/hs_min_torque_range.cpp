@@ -1,5 +1,5 @@
 // hs-min-torque-range: minimise sum_i ((tau_i - tau_mid_i) / tau_half_i)^2 subject to J q_ddot = b,
-// the torque least squares weighted by the allowable range (Hollerbach and Suh, 1987; methods.md).
+// the torque least squares weighted by the allowable range (Hollerbach and Suh, 1987; docs/methods.md).
 // tau_mid = (tau_max + tau_min) / 2 and tau_half = (tau_max - tau_min) / 2, so asymmetric limits
 // pull the optimum towards the middle of each joint's range rather than towards zero.
 #include "solvers/method.hpp"

@@ -1,4 +1,4 @@
-// hs-pinv: q_ddot = J^+ b, the unweighted pseudo-inverse (Hollerbach and Suh, 1987; methods.md).
+// hs-pinv: q_ddot = J^+ b, the unweighted pseudo-inverse (Hollerbach and Suh, 1987; docs/methods.md).
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
 

@@ -1,14 +1,13 @@
-// ipopt-inf-global: the whole-path infinity-norm problem (methods.md, "Infinity-norm formulations",
+// ipopt-inf-global: the whole-path infinity-norm problem (docs/methods.md, "Infinity-norm formulations",
 // "Whole path") by direct transcription, solved by Ipopt through its adapter:
 //   min s  s.t.  q_0 = q0, q_dot(0) = qd0,  f(q_k) = X_des(t_k) at every node,
 //                -s |tau_min_i| <= tau_{k,i} <= s tau_max_i,  tau_k = M(q_k) qdd_k + h(q_k, qd_k).
 // The grid, the difference scheme (second order everywhere, one-sided at the ends and at path
 // breakpoints, which are always nodes) and the derivatives are in transcription.hpp. The Hessian is
-// Ipopt's L-BFGS by default; hessian=exact (second-order dual numbers) halves the iterations on
-// paper-3r and converges on long-3r-circles where L-BFGS does not in 3000 iterations, but on a
-// degenerate optimum (an arm holding still at two limits) it stops at 1.8e-4 above the optimum with
-// status ok, where L-BFGS reaches 1e-6 (docs/performance-inf-global.md). The optimum bounds the peak |tau'| any exactly
-// tracking method can reach on the path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference errors).
+// Ipopt's L-BFGS by default, or exact (second-order dual numbers) with hessian=exact; how the two
+// compare is measured in docs/performance-inf-global.md. The optimum bounds the peak |tau'| any
+// exactly tracking method can reach on the path, at this discretisation (torques are constrained at
+// the nodes only, with O(h^2) difference errors).
 //
 // Initialisation: a local method's rollout (option init) interpolated at the nodes by cubic Hermite
 // interpolation of its (q, q_dot) and projected onto the path; if that rollout fails, hs-pinv's;
@@ -173,9 +172,8 @@ class IpoptInfGlobal final : public PathMethod {
     st.max_cpu_time = options_.max_cpu_time;
     st.print_level = options_.print_level;
     // Ipopt picks the adaptive barrier update with L-BFGS and the monotone one with an exact Hessian;
-    // measured on paper-3r, the exact Hessian needs the adaptive one too (monotone: about twice the
-    // iterations at N = 100 and 200, no convergence at N = 400), so it is set explicitly: the L-BFGS
-    // default is unchanged.
+    // the exact Hessian needs the adaptive one too (docs/performance-inf-global.md), so it is set
+    // explicitly: the L-BFGS default is unchanged.
     st.mu_strategy = "adaptive";
     IpoptSolver solver(st);
     const IpoptOutcome out = solver.solve(nlp);

@@ -1,5 +1,5 @@
 // tma: the torque modification algorithm, the paper's algorithm 2 (Sadigh and Tahmasian, sections
-// 3-4; methods.md). Impose d = n - 2 torque relations fixed at their values in a reference torque
+// 3-4; docs/methods.md). Impose d = n - 2 torque relations fixed at their values in a reference torque
 // tau* that meets the band (eq. 12); eq. 7 is then square and tracking is exact. When a torque
 // leaves the band, the modification loop (eqs. 15-17) brings the torques back into it and the
 // relations are re-planned from the new tau*.
@@ -29,9 +29,8 @@ const ChoiceTable<OnNotConverged> kOnNotConverged{{"accept", OnNotConverged::acc
 
 struct TmaOptions {
   double r = 0.23;             // band half-width (clearance index) of eq. 12; the paper's value
-  // Reduction factor per loop iteration (the paper gives none). 0.96 gives the paper's 28 loop steps
-  // at r = 0.15 at the start of paper-3r (Table 2), and its last step moves the torque by 4 %, well
-  // inside the narrowest band studied.
+  // Reduction factor per loop iteration (the paper gives none); chosen against the paper's Table 2
+  // (docs/methods.md, "The modification loop").
   double k = 0.96;
   int max_iterations = 200;    // bound of the modification loop (the paper's largest count is 28)
   int stall_iterations = 20;   // the loop also stops when this many iterations bring it no closer to the band

@@ -1,4 +1,4 @@
-// weighted-pinv: the paper's algorithm 1 (Sadigh and Tahmasian, eq. 11; methods.md). All n - 1
+// weighted-pinv: the paper's algorithm 1 (Sadigh and Tahmasian, eq. 11; docs/methods.md). All n - 1
 // load-distribution equations |tau'_1| = ... = |tau'_n|, made linear with the sign pattern of the
 // current torques, stacked under the path rows weighted by w, solved in the least-squares sense.
 // Neither the path nor the share is met exactly: small w shares better and tracks worse.
