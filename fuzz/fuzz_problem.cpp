@@ -13,8 +13,15 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   // As a problem file.
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!j.is_discarded()) {
+  // As the loaders read files: bounded depth, no NUL, no duplicate keys.
+  nlohmann::json j;
+  bool parsed = true;
+  try {
+    j = rrb::parse_json_text(text, "fuzz.json");
+  } catch (const rrb::InputError&) {
+    parsed = false;
+  }
+  if (parsed) {
     try {
       rrb::parse_problem(j, "fuzz.json");
     } catch (const rrb::InputError&) {

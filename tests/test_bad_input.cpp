@@ -118,7 +118,12 @@ TEST(BadInput, MalformedSuiteArgumentsAreRefused) {
            {"merge " + std::string(RRB_SOURCE_DIR) + "/results/paper.json -o /no/such/folder/m.json",
             "-o /no/such/folder/m.json: expected a file in an existing folder"},
            {"gen chain --n 5 --out /no/such/folder/c.json", "no folder /no/such/folder"},
-           {"paper-note --out /no/such/folder/n.md", "no folder /no/such/folder"}}) {
+           {"paper-note --out /no/such/folder/n.md", "no folder /no/such/folder"},
+           // Not regular files: read with a bound, never replaced.
+           {"run -m hs-pinv --problem-file /dev/zero", "/dev/zero: (document): expected a regular file, found a special"},
+           {"run -m hs-pinv --out /dev/null", "--out /dev/null: expected a regular file or a new name, found a special"},
+           {"run -m hs-pinv --out /tmp", "--out /tmp: expected a regular file or a new name, found a folder"},
+           {"suite paper --out /dev/null", "--out /dev/null: expected a regular file or a new name"}}) {
     const Output o = rrbench(args);
     EXPECT_EQ(o.status, 2) << args << ": " << o.text;
     EXPECT_NE(o.text.find(says), std::string::npos) << args << ": " << o.text;

@@ -1,8 +1,15 @@
 #include "problems/io/json_input.hpp"
 
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace rrb {
 
@@ -13,14 +20,75 @@ InputError::InputError(std::string file, std::string pointer, std::string expect
       file_(std::move(file)),
       pointer_(std::move(pointer)) {}
 
-nlohmann::json read_json_file(const std::string& file) {
+namespace {
+
+// Reads at most kMaxInputBytes of a regular file; anything else (a FIFO, a device, a folder) or a
+// larger file is refused before it is read, so /dev/zero or a pipe cannot hang or exhaust memory.
+std::string read_bounded(const std::string& file) {
+  struct stat st {};
+  if (stat(file.c_str(), &st) != 0)
+    throw InputError(file, "", "a readable file", std::string("none (") + std::strerror(errno) + ")");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(file, "", "a regular file",
+                     S_ISDIR(st.st_mode) ? "a folder" : "a special file (device, FIFO or socket)");
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxInputBytes)
+    throw InputError(file, "", "a file of at most " + std::to_string(kMaxInputBytes >> 20) + " MiB",
+                     std::to_string(static_cast<std::uintmax_t>(st.st_size) >> 20) + " MiB");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "", "a readable file", "none (cannot open it)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  std::string text;
+  text.resize(static_cast<std::size_t>(st.st_size));
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw InputError(file, "", "a readable file", "a read error");
+  return text;
+}
+
+// The deepest nesting of arrays and objects in a JSON text (brackets inside strings not counted).
+std::size_t nesting_depth(const std::string& text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+}  // namespace
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& file) {
+  if (text.find('\0') != std::string::npos)
+    throw InputError(file, "", "a JSON text", "a NUL byte at offset " + std::to_string(text.find('\0')));
+  if (const std::size_t d = nesting_depth(text); d > kMaxJsonDepth)
+    throw InputError(file, "", "JSON nested at most " + std::to_string(kMaxJsonDepth) + " levels deep",
+                     std::to_string(d) + " levels");
+  // Duplicate keys: the parser keeps the last silently, which can drop a whole list; refuse them.
+  // The callback sees each key with its depth; one set of keys per open object.
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const auto check = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    else if (event == E::object_end && !keys.empty()) keys.pop_back();
+    else if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second &&
+             duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    (void)depth;
+    return true;
+  };
+  nlohmann::json j;
   try {
-    return nlohmann::json::parse(buffer.str());
+    j = nlohmann::json::parse(text, check);
   } catch (const nlohmann::json::parse_error& e) {
     // The parser's reason names the line and column where it stopped.
     std::string why = e.what();
@@ -32,7 +100,12 @@ nlohmann::json read_json_file(const std::string& file) {
     if (const auto p = why.find("] "); p != std::string::npos) why = why.substr(p + 2);
     throw InputError(file, "", "valid JSON with finite numbers", why);
   }
+  if (!duplicate.empty())
+    throw InputError(file, "", "each key once in an object", "the key \"" + duplicate + "\" twice");
+  return j;
 }
+
+nlohmann::json read_json_file(const std::string& file) { return parse_json_text(read_bounded(file), file); }
 
 std::string describe_json(const nlohmann::json& v) {
   switch (v.type()) {

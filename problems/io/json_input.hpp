@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -22,8 +23,17 @@ class InputError : public std::runtime_error {
   std::string file_, pointer_;
 };
 
-// Reads a whole file as JSON; a missing, unreadable or malformed file is an InputError.
+// Bounds on what a read file may be: its size, and how deep its arrays and objects nest (nesting
+// deeper than this overflows the stack of whatever walks the document recursively).
+inline constexpr std::uintmax_t kMaxInputBytes = 256ull << 20;
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+// Reads a whole file as JSON. A missing, unreadable or malformed file is an InputError, and so is a
+// file that is not a regular file, is larger than kMaxInputBytes, nests deeper than kMaxJsonDepth,
+// holds a NUL byte, bytes after the document, or an object with a key twice.
 nlohmann::json read_json_file(const std::string& file);
+// The same checks on a text already in memory; `file` names it in errors.
+nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
 // A view of one JSON value with its location, for reading with checked types.
 class JsonField {
