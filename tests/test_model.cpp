@@ -2,6 +2,7 @@
 // finite differences of the kinematics and energies, the Lagrangian (Christoffel) form of the
 // equations of motion, an energy balance along a simulated motion and the textbook two-link arm.
 #include "problems/model/planar_chain.hpp"
+#include "problems/model/inverse_kinematics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -495,6 +496,44 @@ TEST(PlanarChainDynamics, TwoLinkClosedForm) {
                   1e-12 * std::max(1.0, max_abs(href)))
             << "h " << h.transpose() << "\nref " << href.transpose();
       }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inverse kinematics (problems/model/inverse_kinematics.hpp): each helper against the forward
+// kinematics it inverts.
+
+TEST(PlanarChainInverseKinematics, HelpersInvertTheForwardKinematics) {
+  std::mt19937 rng(23);
+  for (const auto& [name, c] : test_chains()) {
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    for (int k = 0; k < kStates; ++k) {
+      const VectorXd q = random_vector(rng, n, -2.5, 2.5);
+      const Vector2d x = rrb::end_effector(c, q, ws);
+      // Gauss-Newton projection from a nearby configuration lands on x.
+      VectorXd moved = q + random_vector(rng, n, -0.05, 0.05);
+      ASSERT_TRUE(rrb::project_to_point(c, x, moved, ws)) << name;
+      EXPECT_LE((rrb::end_effector(c, moved, ws) - x).norm(), 1e-10) << name;
+      // The closed-form last two joints recover the tip, with the elbow's sign.
+      if (n > 2) {
+        VectorXd completed;
+        ASSERT_TRUE(rrb::complete_last_two(c, q.head(n - 2), x, q[n - 1], completed)) << name;
+        EXPECT_LE((rrb::end_effector(c, completed, ws) - x).norm(), 1e-9) << name;
+        EXPECT_EQ(completed.head(n - 2), q.head(n - 2)) << name;
+        EXPECT_EQ(completed[n - 1] < 0, q[n - 1] < 0) << name;
+        // Out of reach of the last two links.
+        const Vector2d far = x + Vector2d(100.0, 0.0);
+        EXPECT_FALSE(rrb::complete_last_two(c, q.head(n - 2), far, 1.0, completed)) << name;
+      }
+      // Minimum-norm rates: J q_dot = xd, and q_dot in the row space of J.
+      const Vector2d xd = random_vector(rng, 2, -1.0, 1.0);
+      const VectorXd qd = rrb::min_norm_rates(c, q, xd, ws);
+      const Matrix2Xd J = jac(c, q, ws);
+      EXPECT_LE((J * qd - xd).norm(), 1e-10 * (1.0 + qd.norm())) << name;
+      const Eigen::Vector2d y = (J * J.transpose()).ldlt().solve(J * qd);
+      EXPECT_LE((qd - J.transpose() * y).norm(), 1e-9 * (1.0 + qd.norm())) << name;
     }
   }
 }

@@ -1,7 +1,6 @@
 #include "problems/io/problem_file.hpp"
 #include "bench/run/start_optimiser.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <numbers>
 
@@ -9,6 +8,7 @@
 #include "bench/run/runner.hpp"
 #include "problems/io/json_input.hpp"
 #include "problems/load_measures.hpp"
+#include "problems/model/inverse_kinematics.hpp"
 #include "solvers/method.hpp"
 #include "solvers/backends/nlopt_adapter.hpp"
 
@@ -17,36 +17,10 @@ namespace {
 
 constexpr double kInfeasible = 1e6;  // objective where the last two links cannot reach X0
 
-// q from the first d angles: the last two joints put the tip on x0 (elbow on the sign of `elbow`).
-bool complete_ik(const PlanarChain& c, const Eigen::VectorXd& first, const Vector2d& x0, double elbow,
-                 VectorXd& q) {
-  const int n = c.dof(), d = n - 2;
-  q.resize(n);
-  double phi = 0.0;
-  Vector2d p = Vector2d::Zero();
-  for (int i = 0; i < d; ++i) {
-    q[i] = first[i];
-    phi += first[i];
-    p += c.links[i].length * Vector2d(std::cos(phi), std::sin(phi));
-  }
-  const double a = c.links[d].length, b = c.links[d + 1].length;
-  const Vector2d r = x0 - p;
-  const double cos2 = (r.squaredNorm() - a * a - b * b) / (2 * a * b);
-  if (!(std::abs(cos2) <= 1.0)) return false;
-  const double q2 = (elbow < 0 ? -1.0 : 1.0) * std::acos(cos2);
-  const double phi1 = std::atan2(r.y(), r.x()) - std::atan2(b * std::sin(q2), a + b * std::cos(q2));
-  q[d] = phi1 - phi;
-  q[d + 1] = q2;
-  return true;
-}
-
 // The problem from start q (and the minimum-norm rates for the path's start velocity).
 Problem with_start(const Problem& p, const VectorXd& q) {
   ChainWorkspace ws(p.robot);
-  Matrix2Xd J(2, p.robot.dof());
-  jacobian(p.robot, q, ws, J);
-  const Eigen::Matrix2d JJt = J * J.transpose();
-  const VectorXd qd = J.transpose() * JJt.ldlt().solve(p.path->eval(0.0).xd);
+  const VectorXd qd = min_norm_rates(p.robot, q, p.path->eval(0.0).xd, ws);
   nlohmann::json content = p.content;
   content["initial"] = {{"q", std::vector<double>(q.data(), q.data() + q.size())},
                         {"qd", std::vector<double>(qd.data(), qd.data() + qd.size())}};
@@ -95,7 +69,7 @@ StartResult optimise_start(const Problem& p, const StartSearch& search) {
   VectorXd q(n);
   np.f = [&](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd>) {
     ++evaluations;
-    if (!complete_ik(p.robot, x, x0, elbow, q)) return kInfeasible;
+    if (!complete_last_two(p.robot, x, x0, elbow, q)) return kInfeasible;
     try {
       return objective(with_start(p, q), spec, search.objective);
     } catch (const InputError&) {
@@ -114,7 +88,7 @@ StartResult optimise_start(const Problem& p, const StartSearch& search) {
 
   StartResult result{p, {}};
   double after = before;
-  if (out.status == Status::ok && out.objective < before && complete_ik(p.robot, out.x, x0, elbow, q)) {
+  if (out.status == Status::ok && out.objective < before && complete_last_two(p.robot, out.x, x0, elbow, q)) {
     result.problem = with_start(p, q);
     after = out.objective;
   }

@@ -13,12 +13,12 @@
 // interpolation of its (q, q_dot) and projected onto the path; if that rollout fails, hs-pinv's;
 // if that fails too, q0 carried along the path node by node (minimum-norm Gauss-Newton steps). The
 // initial s is the peak |tau'| of the initial positions under the transcription's own scheme.
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "problems/model/inverse_kinematics.hpp"
 #include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/backends/ipopt_options.hpp"
 #include "solvers/method.hpp"
@@ -66,25 +66,6 @@ struct IpoptInfGlobalOptions : IpoptOptions {
   }
 };
 
-// Moves q onto the path point x_des by minimum-norm Gauss-Newton steps; false if it does not get
-// there (a singular J, or no convergence).
-bool project(const PlanarChain& c, const Vector2d& x_des, VectorXd& q, ChainWorkspace& ws) {
-  Matrix2Xd J(2, c.dof());
-  Vector2d x;
-  for (int it = 0; it < 20; ++it) {
-    jacobian(c, q, ws, J, &x);
-    const Vector2d e = x_des - x;
-    if (e.norm() < 1e-14 * (1.0 + x_des.norm())) return true;
-    const Eigen::Matrix2d JJt = J * J.transpose();
-    const Eigen::FullPivLU<Eigen::Matrix2d> lu(JJt);
-    if (!lu.isInvertible()) return false;
-    q += J.transpose() * lu.solve(e);
-    if (!q.allFinite()) return false;
-  }
-  jacobian(c, q, ws, J, &x);
-  return (x_des - x).norm() < 1e-10;
-}
-
 // Positions at the node times from a rollout: cubic Hermite interpolation of (q, q_dot) between the
 // rollout's nodes (O(dt^4)), then projected onto the path.
 MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double>& t) {
@@ -103,7 +84,7 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
     const auto ca = static_cast<Eigen::Index>(a), cb = static_cast<Eigen::Index>(b);
     VectorXd qk = (2 * s3 - 3 * s2 + 1) * tr.q.col(ca) + (s3 - 2 * s2 + s) * H * tr.qd.col(ca) +
                   (-2 * s3 + 3 * s2) * tr.q.col(cb) + (s3 - s2) * H * tr.qd.col(cb);
-    project(p.robot, p.path->eval(t[k]).x, qk, ws);
+    project_to_point(p.robot, p.path->eval(t[k]).x, qk, ws);
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
   q.col(0) = p.q0;
@@ -118,7 +99,7 @@ MatrixXd carried(const Problem& p, const std::vector<double>& t) {
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (k > 0) {
       VectorXd trial = qk;
-      if (project(p.robot, p.path->eval(t[k]).x, trial, ws)) qk = trial;
+      if (project_to_point(p.robot, p.path->eval(t[k]).x, trial, ws)) qk = trial;
     }
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
