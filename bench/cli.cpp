@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <map>
@@ -91,7 +92,11 @@ int cmd_run(const RunArgs& a) {
   for (const auto& s : a.methods) specs.push_back(parse_method_spec(s, "command line", "-m " + s));
   if (specs.empty())
     for (const auto& m : method_registry().list()) specs.push_back(parse_method_spec(m.name, "registry", m.name));
-  if (!a.out.empty()) check_output_folder("--out", a.out);
+  if (!a.out.empty()) {
+    check_output_folder("--out", a.out);
+    check_not_an_input("--out", a.out, a.problem_files);
+  }
+  const OutputLock lock("--out", a.out);
 
   RolloutOptions ro;
   ro.record_series = a.series;
@@ -269,9 +274,18 @@ int rrb::rrbench_main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    if (!std::isfinite(ra.time_limit))
+      throw CLI::ValidationError("--time-limit", "expected a finite number of seconds, found " + std::to_string(ra.time_limit));
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    // One line, as for every other bad input (CLI11's own exit() adds a second).
+    std::cerr << "rrbench: command line: " << e.what() << "\n";
+    return 2;
   }
   try {
     if (list->parsed()) return cmd_list();
@@ -279,6 +293,8 @@ int rrb::rrbench_main(int argc, char** argv) {
     if (suite->parsed()) return cmd_suite(sa);
     if (merge->parsed()) {
       check_output_folder("-o", merge_out);
+      check_not_an_input("-o", merge_out, merge_in);
+      const OutputLock lock("-o", merge_out);
       ResultsDocument doc = merge_results(merge_in, /*with_series=*/true);
       for (RunRecord& r : doc.runs) store_series(merge_out, r);
       write_results_file(merge_out, doc);
@@ -288,12 +304,17 @@ int rrb::rrbench_main(int argc, char** argv) {
     }
     if (exp->parsed()) {
       check_output_folder("--csv", export_csv);
+      check_not_an_input("--csv", export_csv, {export_in});
+      const OutputLock lock("--csv", export_csv);
       const ResultsDocument doc = read_results_file(export_in);
       write_file_atomically(export_csv, runs_csv(doc.runs, doc.provenance));
       std::cerr << "wrote " << doc.runs.size() << " runs to " << export_csv << "\n";
       return 0;
     }
     if (report->parsed()) {
+      std::error_code ec;
+      if (std::filesystem::exists(report_out, ec) && !std::filesystem::is_directory(report_out, ec))
+        throw InputError("command line", "--out " + report_out, "a folder (created if missing)", "an existing file");
       const ResultsDocument doc = results_for_report(report_in);
       std::string name;
       for (const auto& f : report_in) name += (name.empty() ? "" : ", ") + std::filesystem::path(f).filename().string();
@@ -304,6 +325,7 @@ int rrb::rrbench_main(int argc, char** argv) {
     }
     if (gen_chain->parsed()) {
       if (!gen_out.empty()) check_output_folder("--out", gen_out);
+      const OutputLock lock("--out", gen_out);
       const std::string text = generate_chain_json(gen_n).dump(2) + "\n";
       if (gen_out.empty()) std::cout << text;
       else write_file_atomically(gen_out, text);
@@ -311,6 +333,7 @@ int rrb::rrbench_main(int argc, char** argv) {
     }
     if (note->parsed()) {
       if (!note_out.empty()) check_output_folder("--out", note_out);
+      const OutputLock lock("--out", note_out);
       const std::string text = paper_note();
       if (note_out.empty()) std::cout << text;
       else write_file_atomically(note_out, text);

@@ -1,6 +1,7 @@
 #include "bench/record/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -71,6 +72,36 @@ void check_output_folder(const std::string& option, const std::string& path) {
   if (!ec && fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st))
     throw InputError("command line", option + " " + path, "a regular file or a new name",
                      fs::is_directory(st) ? "a folder" : "a special file (device, FIFO or socket)");
+}
+
+OutputLock::OutputLock(const std::string& option, const std::string& out) {
+  if (out.empty()) return;
+  std::error_code ec;
+  const fs::path resolved = fs::weakly_canonical(out, ec);
+  path_ = (ec ? fs::path(out) : resolved).string() + ".lock";
+  fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open: " + errno_text());
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError("command line", option + " " + out, "a file no other rrbench is writing",
+                     "one locked by another process (" + path_ + ")");
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());
+  ::close(fd_);
+}
+
+void check_not_an_input(const std::string& option, const std::string& out, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  if (out.empty() || !fs::exists(out, ec)) return;
+  for (const std::string& in : inputs)
+    if (fs::equivalent(out, in, ec))
+      throw InputError("command line", option + " " + out, "an output that is not one of the inputs",
+                       "the input " + in);
 }
 
 }  // namespace rrb

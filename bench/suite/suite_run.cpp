@@ -183,35 +183,6 @@ struct CellFolder {
   CellFolder& operator=(const CellFolder&) = delete;
 };
 
-// Holds OUT.lock (flock) while a suite writes OUT, so two runs given the same --out (a requeued job
-// overlapping its predecessor, two shards with one file) cannot interleave their results.
-class OutLock {
- public:
-  explicit OutLock(const std::string& out) {
-    if (out.empty()) return;
-    path_ = out + ".lock";
-    fd_ = open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open: " + std::strerror(errno));
-    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      close(fd_);
-      fd_ = -1;
-      throw InputError("command line", "--out " + out, "a results file no other rrbench suite is writing",
-                       "one locked by another process (" + path_ + ")");
-    }
-  }
-  ~OutLock() {
-    if (fd_ < 0) return;
-    unlink(path_.c_str());
-    close(fd_);
-  }
-  OutLock(const OutLock&) = delete;
-  OutLock& operator=(const OutLock&) = delete;
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
 }  // namespace
 
 SuitePlan plan_suite(const Suite& suite, const SuiteRunOptions& o) {
@@ -257,7 +228,7 @@ SuitePlan plan_suite(const Suite& suite, const SuiteRunOptions& o) {
 SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
   std::ostream& log = o.log ? *o.log : std::cerr;
   if (!o.out.empty()) check_output_folder("--out", o.out);
-  const OutLock lock(o.out);
+  const OutputLock lock("--out", o.out);
   SuitePlan plan = plan_suite(suite, o);
   SuiteOutcome outcome;
   outcome.selected = plan.to_run.size() + plan.done.size();

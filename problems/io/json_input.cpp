@@ -13,10 +13,28 @@
 
 namespace rrb {
 
+std::string printable(const std::string& text) {
+  std::string r;
+  for (unsigned char c : text) {
+    if (c == '\n') r += "\\n";
+    else if (c == '\r') r += "\\r";
+    else if (c == '\t') r += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      r += "\\x";
+      r += hex[c >> 4];
+      r += hex[c & 15];
+    } else {
+      r += static_cast<char>(c);
+    }
+  }
+  return r;
+}
+
 InputError::InputError(std::string file, std::string pointer, std::string expected,
                        std::string found)
-    : std::runtime_error(file + ": " + (pointer.empty() ? std::string("(document)") : pointer) +
-                         ": expected " + expected + ", found " + found),
+    : std::runtime_error(printable(file) + ": " + (pointer.empty() ? std::string("(document)") : printable(pointer)) +
+                         ": expected " + printable(expected) + ", found " + printable(found)),
       file_(std::move(file)),
       pointer_(std::move(pointer)) {}
 

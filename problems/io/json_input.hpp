@@ -12,7 +12,12 @@
 
 namespace rrb {
 
-// Bad input. what() is one line: "FILE: POINTER: expected X, found Y".
+// Text safe to show on one terminal line: newlines, tabs and other control characters (an escape
+// sequence, say) as \n, \t, \xNN.
+std::string printable(const std::string& text);
+
+// Bad input. what() is one line: "FILE: POINTER: expected X, found Y", every part printable(); the
+// parts come from files other people wrote.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, std::string pointer, std::string expected, std::string found);
