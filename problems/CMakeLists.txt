@@ -1,10 +1,12 @@
 # Robot models, paths and problem files.
 find_package(OpenSSL REQUIRED)
-add_library(rrb_problems planar_chain.cpp path.cpp load.cpp json_input.cpp problem.cpp generate.cpp)
+find_package(urdfdom REQUIRED)  # URDF reading for the spatial model (problems/model/urdf.cpp)
+add_library(rrb_problems planar_chain.cpp path.cpp load.cpp json_input.cpp problem.cpp generate.cpp
+            model/spatial_chain.cpp model/urdf.cpp)
 target_include_directories(rrb_problems PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rrbench>)
 target_link_libraries(rrb_problems PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                      PRIVATE OpenSSL::Crypto rrb_warnings)
+                      PRIVATE OpenSSL::Crypto urdfdom::urdfdom_model rrb_warnings)
 # The catalogue: the source tree's, or the installed copy when the source tree is gone.
 target_compile_definitions(rrb_problems PRIVATE
   RRB_DEFAULT_CATALOGUE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/catalogue"

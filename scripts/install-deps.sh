@@ -15,6 +15,8 @@ packages=(
   libssl-dev               # SHA-256 of problem content
   libmujoco-dev            # independent dynamics reference for the model tests
   libqhull-dev             # headers that the mujoco CMake target names
+  liburdfdom-dev           # URDF reading for the spatial model (problems/model/urdf.cpp)
+  liborocos-kdl-dev        # KDL: independent dynamics reference in the spatial-model tests and benchmarks
   gnuplot-nox              # plots in reports
   libpng-dev               # the report test decodes the PNGs
   clang libclang-rt-14-dev # libFuzzer and the sanitizer runtimes (make fuzz)

@@ -1,0 +1,138 @@
+// The forward kinematics and recursive Newton-Euler passes as templates on the scalar type, so that
+// the same code runs on double (the fast path, instantiated in spatial_chain.cpp) and on a
+// forward-mode dual number (problems/model/dual.hpp) for derivatives.
+//
+// Every spatial vector is expressed at the world origin in world axes (Featherstone, RBDA,
+// Section 2.8 and Table 5.1 in its "absolute coordinates" form): a joint's motion subspace is
+// s = (a, p x a) for a revolute joint about the world axis a through p and (0, a) for a prismatic
+// one, body velocities add as v_i = v_{i-1} + s_i qd_i, and s_i's rate is v_i x s_i. A body's
+// spatial inertia at the origin is held as (m, h = m c, I_O), I_O the rotational inertia about
+// the origin, and applied with structured 3-vector products, never as a dense 6 x 6.
+#pragma once
+
+#include <Eigen/Geometry>  // cross products
+
+#include "problems/model/spatial_chain.hpp"
+
+namespace rrb {
+
+// Body poses, motion subspaces and inertias at the world origin; the tip frame. q: n.
+template <class S, class Q>
+void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>& ws) {
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  using M3 = Eigen::Matrix<S, 3, 3>;
+  using std::cos;
+  using std::sin;
+  M3 Rp = M3::Identity();
+  V3 pp = V3::Zero();
+  for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+    const SpatialBody& b = c.bodies[i];
+    const auto k = static_cast<Eigen::Index>(i);
+    M3 A;
+    A.noalias() = Rp * b.E.template cast<S>();
+    V3 p = pp;
+    p.noalias() += Rp * b.r.template cast<S>();
+    M3& R = ws.R[i];
+    const V3 a = A.col(2);  // the joint axis (z of the joint frame) in world axes
+    if (b.type == SpatialJointType::revolute) {
+      // R = A Rz(q): only the first two columns turn.
+      const S cq = cos(q[k]), sq = sin(q[k]);
+      R.col(0) = cq * A.col(0) + sq * A.col(1);
+      R.col(1) = cq * A.col(1) - sq * A.col(0);
+      R.col(2) = a;
+      ws.sw[i] = a;
+      ws.sv[i] = p.cross(a);
+    } else {
+      R = A;
+      p += a * q[k];
+      ws.sw[i].setZero();
+      ws.sv[i] = a;
+    }
+    ws.p[i] = p;
+    // Inertia about the world origin: I_O = I_c + m (|c|^2 1 - c c^T) (parallel axes).
+    V3 cw = p;
+    cw.noalias() += R * b.com.template cast<S>();
+    const S m = S(b.mass);
+    ws.h[i] = m * cw;
+    M3 RI;
+    RI.noalias() = R * b.inertia.template cast<S>();
+    M3& Io = ws.Io[i];
+    Io.noalias() = RI * R.transpose();
+    Io.noalias() -= ws.h[i] * cw.transpose();
+    const S hc = ws.h[i].dot(cw);
+    Io(0, 0) += hc;
+    Io(1, 1) += hc;
+    Io(2, 2) += hc;
+    Rp = R;
+    pp = p;
+  }
+  ws.R_tip.noalias() = Rp * c.tip_E.template cast<S>();
+  ws.p_tip = pp;
+  ws.p_tip.noalias() += Rp * c.tip_r.template cast<S>();
+}
+
+// Forward Newton-Euler pass after spatial_kinematics: body velocities and spatial accelerations
+// without gravity, a_i = a_{i-1} + s_i qdd_i + v_i x s_i qd_i. qdd null means q_ddot = 0.
+template <class S, class QD, class QDD>
+void spatial_motion_pass(const SpatialChain& c, const QD& qd, const QDD* qdd,
+                         SpatialWorkspaceT<S>& ws) {
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  V3 vw = V3::Zero(), vv = V3::Zero(), aw = V3::Zero(), av = V3::Zero();
+  for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const V3 uw = ws.sw[i] * qd[k], uv = ws.sv[i] * qd[k];  // s_i qd_i
+    vw += uw;
+    vv += uv;
+    // Motion cross product v x u = (w x uw, w x uv + v x uw) (RBDA eq. 2.31).
+    aw += vw.cross(uw);
+    av += vw.cross(uv) + vv.cross(uw);
+    if (qdd) {
+      aw += ws.sw[i] * (*qdd)[k];
+      av += ws.sv[i] * (*qdd)[k];
+    }
+    ws.vw[i] = vw;
+    ws.vv[i] = vv;
+    ws.aw[i] = aw;
+    ws.av[i] = av;
+  }
+}
+
+// Backward Newton-Euler pass after spatial_motion_pass: f_i = I_i (a_i - a_g) + v_i x* I_i v_i,
+// gravity entering as the uniform acceleration (0, -g); joint forces tau_i = s_i . (sum of f over
+// bodies i..n-1). tau: n.
+template <class S, class T>
+void spatial_force_pass(const SpatialChain& c, SpatialWorkspaceT<S>& ws, T& tau) {
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  const V3 g = c.gravity.template cast<S>();
+  V3 fn = V3::Zero(), ff = V3::Zero();
+  for (std::size_t j = c.bodies.size(); j-- > 0;) {
+    const S m = S(c.bodies[j].mass);
+    const V3& h = ws.h[j];
+    const V3& vw = ws.vw[j];
+    const V3& vv = ws.vv[j];
+    const V3 av = ws.av[j] - g;
+    // Spatial inertia times motion (w, v): (I_O w + h x v, m v - h x w) (RBDA eq. 2.63).
+    V3 n1 = h.cross(av), n2 = h.cross(vv);
+    n1.noalias() += ws.Io[j] * ws.aw[j];
+    n2.noalias() += ws.Io[j] * vw;
+    const V3 f1 = m * av - h.cross(ws.aw[j]);
+    const V3 f2 = m * vv - h.cross(vw);
+    // Force cross product v x* f = (w x n + v x f, w x f) (RBDA eq. 2.32).
+    fn += n1 + vw.cross(n2) + vv.cross(f2);
+    ff += f1 + vw.cross(f2);
+    ws.fn[j] = fn;
+    ws.ff[j] = ff;
+    tau[static_cast<Eigen::Index>(j)] = ws.sw[j].dot(fn) + ws.sv[j].dot(ff);
+  }
+}
+
+// Recursive Newton-Euler with gravity: tau = M(q) qdd + h(q, qd). q, qd, qdd, tau: n.
+template <class S, class Q, class QD, class QDD, class T>
+void spatial_rnea(const SpatialChain& c, const Q& q, const QD& qd, const QDD& qdd,
+                  SpatialWorkspaceT<S>& ws, T& tau) {
+  spatial_kinematics(c, q, ws);
+  spatial_motion_pass(c, qd, &qdd, ws);
+  spatial_force_pass(c, ws, tau);
+}
+
+}  // namespace rrb
