@@ -37,3 +37,5 @@ rrb_add_test(test_suite test_suite.cpp)
 rrb_add_test(test_report test_report.cpp)
 find_package(PNG REQUIRED)  # the report test decodes the PNGs it checks
 target_link_libraries(test_report PRIVATE PNG::PNG)
+# The spatial model (problems/model/): invariants, two independent engines, the bad-URDF corpus.
+rrb_add_test(test_spatial_model test_spatial_model.cpp)
