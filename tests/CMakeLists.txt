@@ -39,3 +39,5 @@ find_package(PNG REQUIRED)  # the report test decodes the PNGs it checks
 target_link_libraries(test_report PRIVATE PNG::PNG)
 # The spatial model (problems/model/): invariants, two independent engines, the bad-URDF corpus.
 rrb_add_test(test_spatial_model test_spatial_model.cpp)
+rrb_add_test(test_spatial_mujoco test_spatial_mujoco.cpp)
+target_link_libraries(test_spatial_mujoco PRIVATE mujoco::mujoco)
