@@ -41,3 +41,8 @@ target_link_libraries(test_report PRIVATE PNG::PNG)
 rrb_add_test(test_spatial_model test_spatial_model.cpp)
 rrb_add_test(test_spatial_mujoco test_spatial_mujoco.cpp)
 target_link_libraries(test_spatial_mujoco PRIVATE mujoco::mujoco)
+find_package(orocos_kdl REQUIRED)  # KDL: the second independent engine of the spatial-model tests
+find_package(urdfdom REQUIRED)
+rrb_add_test(test_spatial_kdl test_spatial_kdl.cpp)
+target_link_libraries(test_spatial_kdl PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
+target_include_directories(test_spatial_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
