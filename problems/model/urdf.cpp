@@ -4,6 +4,7 @@
 #include "problems/model/urdf.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>  // urdfdom's own XML parser, for the line of an XML error
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
@@ -162,7 +163,11 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file,
     Capture capture;
     model = urdf::parseURDF(xml);
     if (!model) {
-      const std::string msg = capture.first_error.empty() ? "unreadable URDF" : one_line(capture.first_error);
+      std::string msg = capture.first_error.empty() ? "unreadable URDF" : one_line(capture.first_error);
+      // urdfdom's message has no line: ask the same XML parser for it.
+      TiXmlDocument doc;
+      doc.Parse(xml.c_str());
+      if (doc.Error()) msg = "an XML error at line " + std::to_string(doc.ErrorRow()) + ": " + doc.ErrorDesc();
       throw InputError(file, pointer_from_message(msg), "a valid URDF document", msg);
     }
   }
