@@ -210,8 +210,12 @@ std::string planar_urdf(const rrb::PlanarChain& p) {
   for (int i = 0; i < p.dof(); ++i) {
     const rrb::Link& L = p.links[static_cast<std::size_t>(i)];
     const double at = i == 0 ? 0.0 : p.links[static_cast<std::size_t>(i - 1)].length;
-    x << "<joint name=\"q" << i << "\" type=\"continuous\"><parent link=\""
-      << (i == 0 ? std::string("base") : "l" + std::to_string(i - 1)) << "\"/><child link=\"l" << i
+    x << "<joint name=\"q" << i << "\" type=\"continuous\"><parent link=\"";
+    if (i == 0)
+      x << "base";
+    else
+      x << 'l' << i - 1;
+    x << "\"/><child link=\"l" << i
       << "\"/><origin xyz=\"" << at << " 0 0\"/><axis xyz=\"0 0 1\"/><limit effort=\"50\" velocity=\"1\"/></joint>\n"
       << "<link name=\"l" << i << "\"><inertial><origin xyz=\"" << L.com << " 0 0\"/><mass value=\"" << L.mass
       << "\"/><inertia ixx=\"" << 0.6 * L.inertia << "\" iyy=\"" << 0.7 * L.inertia << "\" izz=\"" << L.inertia
@@ -256,6 +260,40 @@ TEST(SpatialPlanar, ThreeLinkChainMatchesThePlanarModel) {
     const Eigen::Vector2d ap = rrb::jacobian_dot_times_qd(p, q, qd, pw);
     EXPECT_LE(max_abs(a.head<2>() - ap), 1e-12 * max_abs(ap));
   }
+}
+
+}  // namespace
+
+namespace {
+
+// The one-pass calls give exactly what the separate calls give.
+TEST(SpatialStage, OnePassCallsEqualTheSeparateCalls) {
+  const SpatialChain c = rrb::testing::load_arm(rrb::testing::kPanda, kTipOffset);
+  const int n = c.dof();
+  SpatialWorkspace ws(c);
+  rrb::SpatialStage st(n);
+  std::mt19937 rng(107);
+  const VectorXd q = random_vector(rng, n, -2.5, 2.5), qd = random_vector(rng, n, -2.0, 2.0);
+  rrb::evaluate_stage(c, q, qd, ws, st);
+  MatrixXd M(n, n);
+  VectorXd h(n);
+  Matrix6Xd J(6, n), J2(6, n);
+  Vector3d x;
+  Matrix3d R;
+  rrb::mass_matrix(c, q, ws, M);
+  rrb::bias_forces(c, q, qd, ws, h);
+  rrb::spatial_jacobian(c, q, ws, J, &x, &R);
+  const Vector6d a = rrb::jacobian_dot_times_qd(c, q, qd, ws);
+  Vector6d a2;
+  rrb::jacobian_with_dot(c, q, qd, ws, J2, a2);
+  EXPECT_EQ(st.M, M);
+  EXPECT_EQ(st.h, h);
+  EXPECT_EQ(st.J, J);
+  EXPECT_EQ(st.Jdqd, a);
+  EXPECT_EQ(st.x, x);
+  EXPECT_EQ(st.R, R);
+  EXPECT_EQ(J2, J);
+  EXPECT_EQ(a2, a);
 }
 
 }  // namespace

@@ -89,6 +89,15 @@ Vector6d jacobian_dot_times_qd(const SpatialChain& c, const Ref<const VectorXd>&
   return tip_acceleration(ws);
 }
 
+void jacobian_with_dot(const SpatialChain& c, const Ref<const VectorXd>& q,
+                       const Ref<const VectorXd>& qd, SpatialWorkspace& ws, Ref<Matrix6Xd> J,
+                       Vector6d& Jdqd) {
+  spatial_kinematics(c, q, ws);
+  fill_jacobian(ws, J);
+  spatial_motion_pass(c, qd, static_cast<const VectorXd*>(nullptr), ws);
+  Jdqd = tip_acceleration(ws);
+}
+
 void mass_matrix(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws,
                  Ref<MatrixXd> M) {
   spatial_kinematics(c, q, ws);

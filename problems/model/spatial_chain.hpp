@@ -87,6 +87,11 @@ void spatial_jacobian(const SpatialChain& c, const Eigen::Ref<const Eigen::Vecto
 Vector6d jacobian_dot_times_qd(const SpatialChain& c, const Eigen::Ref<const Eigen::VectorXd>& q,
                                const Eigen::Ref<const Eigen::VectorXd>& qd, SpatialWorkspace& ws);
 
+// J (6 x n) and J_dot q_dot (6) from one kinematics pass.
+void jacobian_with_dot(const SpatialChain& c, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& qd, SpatialWorkspace& ws,
+                       Eigen::Ref<Matrix6Xd> J, Vector6d& Jdqd);
+
 // Joint-space inertia M (n x n) by the composite-rigid-body algorithm (RBDA, Table 6.2).
 void mass_matrix(const SpatialChain& c, const Eigen::Ref<const Eigen::VectorXd>& q,
                  SpatialWorkspace& ws, Eigen::Ref<Eigen::MatrixXd> M);

@@ -11,18 +11,27 @@
 #pragma once
 
 #include <Eigen/Geometry>  // cross products
+#include <cmath>
 
 #include "problems/model/spatial_chain.hpp"
 
 namespace rrb {
+
+// sin and cos of one angle: one libm call for double (glibc's sincos), the generic pair otherwise.
+template <class S>
+inline void sin_cos(const S& x, S& s, S& c) {
+  using std::cos;
+  using std::sin;
+  s = sin(x);
+  c = cos(x);
+}
+inline void sin_cos(double x, double& s, double& c) { ::sincos(x, &s, &c); }
 
 // Body poses, motion subspaces and inertias at the world origin; the tip frame. q: n.
 template <class S, class Q>
 void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>& ws) {
   using V3 = Eigen::Matrix<S, 3, 1>;
   using M3 = Eigen::Matrix<S, 3, 3>;
-  using std::cos;
-  using std::sin;
   M3 Rp = M3::Identity();
   V3 pp = V3::Zero();
   for (std::size_t i = 0; i < c.bodies.size(); ++i) {
@@ -36,7 +45,8 @@ void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>&
     const V3 a = A.col(2);  // the joint axis (z of the joint frame) in world axes
     if (b.type == SpatialJointType::revolute) {
       // R = A Rz(q): only the first two columns turn.
-      const S cq = cos(q[k]), sq = sin(q[k]);
+      S sq, cq;
+      sin_cos(S(q[k]), sq, cq);
       R.col(0) = cq * A.col(0) + sq * A.col(1);
       R.col(1) = cq * A.col(1) - sq * A.col(0);
       R.col(2) = a;
@@ -54,15 +64,19 @@ void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>&
     cw.noalias() += R * b.com.template cast<S>();
     const S m = S(b.mass);
     ws.h[i] = m * cw;
+    // R I_c R^T and m c c^T are symmetric: the upper triangle is computed and mirrored.
     M3 RI;
     RI.noalias() = R * b.inertia.template cast<S>();
     M3& Io = ws.Io[i];
-    Io.noalias() = RI * R.transpose();
-    Io.noalias() -= ws.h[i] * cw.transpose();
-    const S hc = ws.h[i].dot(cw);
-    Io(0, 0) += hc;
-    Io(1, 1) += hc;
-    Io(2, 2) += hc;
+    const V3& h = ws.h[i];
+    const S hc = h.dot(cw);
+    for (int r = 0; r < 3; ++r)
+      for (int col = r; col < 3; ++col) {
+        S v = RI.row(r).dot(R.row(col)) - h[r] * cw[col];
+        if (r == col) v += hc;
+        Io(r, col) = v;
+        Io(col, r) = v;
+      }
     Rp = R;
     pp = p;
   }
