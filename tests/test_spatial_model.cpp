@@ -2,8 +2,8 @@
 // the Jacobian against central differences of forward kinematics, J_dot q_dot against central
 // differences of J along q_dot, M symmetric positive definite and consistent with Newton-Euler,
 // the power balance dE/dt = q_dot^T tau with gravity; a planar 3R chain written as URDF against the
-// planar model (problems/planar_chain.hpp); the Newton-Euler template on dual numbers against
-// central differences.
+// planar model (problems/planar_chain.hpp); both Newton-Euler templates (world and body
+// coordinates) on dual numbers against central differences.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -149,9 +149,10 @@ TEST_P(SpatialInvariants, NewtonEulerTemplateOnDualsMatchesFiniteDifferences) {
     const VectorXd qdd = random_vector(rng, n, -5.0, 5.0);
     for (int wrt = 0; wrt < 2; ++wrt) {  // 0: d/dq, 1: d/dqd
       for (int j = 0; j < n; ++j) {
-        VectorXdual Q = q.cast<Dual>(), QD = qd.cast<Dual>(), QDD = qdd.cast<Dual>(), T(n);
+        VectorXdual Q = q.cast<Dual>(), QD = qd.cast<Dual>(), QDD = qdd.cast<Dual>(), T(n), Tb(n);
         (wrt == 0 ? Q : QD)[j].d = 1.0;
-        rrb::spatial_rnea(c, Q, QD, QDD, wd, T);
+        rrb::spatial_rnea(c, Q, QD, QDD, wd, T);        // world coordinates
+        rrb::spatial_rnea_body(c, Q, QD, &QDD, wd, Tb);  // body coordinates (the fast path)
         const double step = 1e-6;
         VectorXd qp = q, qm = q, qdp = qd, qdm = qd;
         if (wrt == 0) {
@@ -164,13 +165,16 @@ TEST_P(SpatialInvariants, NewtonEulerTemplateOnDualsMatchesFiniteDifferences) {
         rrb::inverse_dynamics(c, qp, qdp, qdd, ws, tp);
         rrb::inverse_dynamics(c, qm, qdm, qdd, ws, tm);
         const VectorXd fd = (tp - tm) / (2.0 * step);
-        VectorXd ad(n), value(n);
+        VectorXd ad(n), adb(n), value(n);
         for (int i = 0; i < n; ++i) {
           ad[i] = T[i].d;
+          adb[i] = Tb[i].d;
           value[i] = T[i].v;
         }
         EXPECT_LE(max_abs(ad - fd), 1e-6 * std::max(1.0, max_abs(fd)))
             << (wrt == 0 ? "d tau/d q_" : "d tau/d qd_") << j << "\n" << ad.transpose() << "\n" << fd.transpose();
+        EXPECT_LE(max_abs(adb - fd), 1e-6 * std::max(1.0, max_abs(fd)))
+            << (wrt == 0 ? "body d tau/d q_" : "body d tau/d qd_") << j << "\n" << adb.transpose() << "\n" << fd.transpose();
         // The dual's value part is the double result.
         rrb::inverse_dynamics(c, q, qd, qdd, ws, tp);
         EXPECT_LE(max_abs(value - tp), 1e-12 * max_abs(tp));
@@ -266,7 +270,7 @@ TEST(SpatialPlanar, ThreeLinkChainMatchesThePlanarModel) {
 
 namespace {
 
-// The one-pass calls give exactly what the separate calls give.
+// The one-pass calls give what the separate calls give.
 TEST(SpatialStage, OnePassCallsEqualTheSeparateCalls) {
   const SpatialChain c = rrb::testing::load_arm(rrb::testing::kPanda, kTipOffset);
   const int n = c.dof();
@@ -287,7 +291,9 @@ TEST(SpatialStage, OnePassCallsEqualTheSeparateCalls) {
   Vector6d a2;
   rrb::jacobian_with_dot(c, q, qd, ws, J2, a2);
   EXPECT_EQ(st.M, M);
-  EXPECT_EQ(st.h, h);
+  // bias_forces runs Newton-Euler in body coordinates, the stage in world coordinates: equal to
+  // rounding.
+  EXPECT_LE(max_abs(st.h - h), 1e-12 * max_abs(h));
   EXPECT_EQ(st.J, J);
   EXPECT_EQ(st.Jdqd, a);
   EXPECT_EQ(st.x, x);

@@ -107,14 +107,12 @@ void mass_matrix(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWor
 void inverse_dynamics(const SpatialChain& c, const Ref<const VectorXd>& q,
                       const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,
                       SpatialWorkspace& ws, Ref<VectorXd> tau) {
-  spatial_rnea(c, q, qd, qdd, ws, tau);
+  spatial_rnea_body(c, q, qd, &qdd, ws, tau);
 }
 
 void bias_forces(const SpatialChain& c, const Ref<const VectorXd>& q,
                  const Ref<const VectorXd>& qd, SpatialWorkspace& ws, Ref<VectorXd> h) {
-  spatial_kinematics(c, q, ws);
-  spatial_motion_pass(c, qd, static_cast<const VectorXd*>(nullptr), ws);
-  spatial_force_pass(c, ws, h);
+  spatial_rnea_body(c, q, qd, static_cast<const Ref<const VectorXd>*>(nullptr), ws, h);
 }
 
 double kinetic_energy(const SpatialChain& c, const Ref<const VectorXd>& q,

@@ -53,7 +53,17 @@ struct SpatialWorkspaceT {
   using M3 = Eigen::Matrix<S, 3, 3>;
   explicit SpatialWorkspaceT(const SpatialChain& c)
       : R(n(c)), p(n(c)), sw(n(c)), sv(n(c)), h(n(c)), Io(n(c)), vw(n(c)), vv(n(c)), aw(n(c)),
-        av(n(c)), fn(n(c)), ff(n(c)), cm(n(c)), ch(n(c)), cI(n(c)) {}
+        av(n(c)), fn(n(c)), ff(n(c)), cm(n(c)), ch(n(c)), cI(n(c)), local_h(n(c)), local_Io(n(c)) {
+    // Each body's inertia about its own origin in its own axes, for the body-frame Newton-Euler
+    // (constant: I_O = I_c + m (|c|^2 1 - c c^T)).
+    for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+      const SpatialBody& b = c.bodies[i];
+      local_h[i] = (b.mass * b.com).template cast<S>();
+      local_Io[i] = (b.inertia + b.mass * (b.com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                           b.com * b.com.transpose()))
+                        .template cast<S>();
+    }
+  }
   std::vector<M3> R;        // body rotations (world from body)
   std::vector<V3> p;        // body origins
   std::vector<V3> sw, sv;   // joint motion subspace: angular, linear part
@@ -65,6 +75,8 @@ struct SpatialWorkspaceT {
   std::vector<S> cm;        // composite-rigid-body inertias (CRBA): mass,
   std::vector<V3> ch;       //   first moment,
   std::vector<M3> cI;       //   rotational inertia about the origin
+  std::vector<V3> local_h;  // body-frame first moment m c (constant, from the chain)
+  std::vector<M3> local_Io; // body-frame rotational inertia about the body origin (constant)
   M3 R_tip;                 // tip frame rotation
   V3 p_tip;                 // tip point
 

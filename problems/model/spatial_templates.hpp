@@ -149,4 +149,84 @@ void spatial_rnea(const SpatialChain& c, const Q& q, const QD& qd, const QDD& qd
   spatial_force_pass(c, ws, tau);
 }
 
+// Recursive Newton-Euler in body coordinates (RBDA, Table 5.1 as written there): each body's
+// velocity, acceleration and force in its own frame, so its inertia is the constant (m, h, I_O) of
+// the workspace and no world rotation is accumulated; gravity enters as the base's acceleration
+// -g. The inverse-dynamics fast path: fewer operations than the world-coordinate passes, which
+// evaluate_stage uses because the Jacobian and CRBA need world quantities anyway. Uses ws.vw..ff
+// as body-frame scratch. q, qd, qdd, tau: n; qdd null means q_ddot = 0.
+template <class S, class Q, class QD, class QDD, class T>
+void spatial_rnea_body(const SpatialChain& c, const Q& q, const QD& qd, const QDD* qdd,
+                       SpatialWorkspaceT<S>& ws, T& tau) {
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  using M3 = Eigen::Matrix<S, 3, 3>;
+  const std::size_t n = c.bodies.size();
+  V3 wp = V3::Zero(), vp = V3::Zero(), awp = V3::Zero(), avp = -c.gravity.template cast<S>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const SpatialBody& b = c.bodies[i];
+    const auto k = static_cast<Eigen::Index>(i);
+    // X: the body frame in the parent's (rotation R, origin p).
+    const M3 E = b.E.template cast<S>();
+    M3& R = ws.R[i];
+    V3& p = ws.p[i];
+    p = b.r.template cast<S>();
+    if (b.type == SpatialJointType::revolute) {
+      S sq, cq;
+      sin_cos(S(q[k]), sq, cq);
+      R.col(0) = cq * E.col(0) + sq * E.col(1);
+      R.col(1) = cq * E.col(1) - sq * E.col(0);
+      R.col(2) = E.col(2);
+    } else {
+      R = E;
+      p += E.col(2) * q[k];
+    }
+    // Motion from the parent's coordinates to the body's: w' = R^T w, v' = R^T (v + w x p).
+    V3 w, v, aw, av;
+    w.noalias() = R.transpose() * wp;
+    v.noalias() = R.transpose() * (vp + wp.cross(p));
+    aw.noalias() = R.transpose() * awp;
+    av.noalias() = R.transpose() * (avp + awp.cross(p));
+    const S qdi = qd[k];
+    const S qddi = qdd ? S((*qdd)[k]) : S(0);
+    // s = (e_z, 0) revolute, (0, e_z) prismatic; a += s qdd + v x s qd.
+    if (b.type == SpatialJointType::revolute) {
+      w[2] += qdi;
+      aw += V3(w[1] * qdi, -w[0] * qdi, qddi);
+      av += V3(v[1] * qdi, -v[0] * qdi, S(0));
+    } else {
+      v[2] += qdi;
+      av += V3(w[1] * qdi, -w[0] * qdi, qddi);
+    }
+    ws.vw[i] = w;
+    ws.vv[i] = v;
+    // f = I a + v x* I v with I = (m, h, I_O) in body axes.
+    const S m = S(b.mass);
+    const V3& h = ws.local_h[i];
+    V3 n1 = h.cross(av), n2 = h.cross(v);
+    n1.noalias() += ws.local_Io[i] * aw;
+    n2.noalias() += ws.local_Io[i] * w;
+    const V3 f1 = m * av - h.cross(aw);
+    const V3 f2 = m * v - h.cross(w);
+    ws.fn[i] = n1 + w.cross(n2) + v.cross(f2);
+    ws.ff[i] = f1 + w.cross(f2);
+    wp = w;
+    vp = v;
+    awp = aw;
+    avp = av;
+  }
+  // Backward: tau_i = s_i . f_i, then f_parent += X^T f (f' = R f, n' = R n + p x R f).
+  for (std::size_t j = n; j-- > 0;) {
+    const auto k = static_cast<Eigen::Index>(j);
+    const V3& nf = ws.fn[j];
+    const V3& ff = ws.ff[j];
+    tau[k] = c.bodies[j].type == SpatialJointType::revolute ? nf[2] : ff[2];
+    if (j == 0) break;
+    V3 Rf, Rn;
+    Rf.noalias() = ws.R[j] * ff;
+    Rn.noalias() = ws.R[j] * nf;
+    ws.ff[j - 1] += Rf;
+    ws.fn[j - 1] += Rn + ws.p[j].cross(Rf);
+  }
+}
+
 }  // namespace rrb
