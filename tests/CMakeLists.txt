@@ -38,3 +38,14 @@ rrb_add_test(test_record test_record.cpp)
 rrb_add_test(test_report test_report.cpp)
 find_package(PNG REQUIRED)  # the report test decodes the PNGs it checks
 target_link_libraries(test_report PRIVATE PNG::PNG)
+# The spatial model (problems/model/): invariants, two independent engines, the bad-URDF corpus.
+rrb_add_test(test_spatial_model test_spatial_model.cpp)
+rrb_add_test(test_spatial_mujoco test_spatial_mujoco.cpp)
+target_link_libraries(test_spatial_mujoco PRIVATE mujoco::mujoco)
+find_package(orocos_kdl REQUIRED)  # KDL: the second independent engine of the spatial-model tests
+find_package(urdfdom REQUIRED)
+rrb_add_test(test_spatial_kdl test_spatial_kdl.cpp)
+target_link_libraries(test_spatial_kdl PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
+target_include_directories(test_spatial_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+rrb_add_test(test_bad_urdf test_bad_urdf.cpp)
+rrb_add_test(test_spatial_allocations test_spatial_allocations.cpp)
