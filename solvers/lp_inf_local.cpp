@@ -10,13 +10,16 @@
 // joints outside the best-conditioned pair of columns of J (the 2 x 2 minor of largest |det|)}.
 // The simplex drops the fixed coordinates as it goes, so it ends on a vertex of torque rows; from
 // random states that takes about n pivots (measured: 1.05, 2.05, 7.9, 14.4, 36 for n = 3, 4, 8,
-// 16, 32). Ties (several torque rows at the peak, both rows of a joint at t = 0) make degenerate
-// pivots; after the first one the simplex follows Bland's rule, which cannot cycle (small_lp.hpp).
+// 16, 32), each an O(n^2) update of the basis factorisation (small_lp.hpp). Ties (several torque
+// rows at the peak, both rows of a joint at t = 0) make degenerate pivots; after the first one the
+// simplex follows Bland's rule, which cannot cycle (small_lp.hpp).
 // Warm start: the optimal set of active torque rows of the previous solve. Along a path it is
 // almost always still optimal (one factorisation, one feasibility check, one multiplier solve, no
 // pivot; measured: 3581 of 3585 stages on paper-3r, 790 of 801 on chain-8-gravity's first 0.2 s),
-// or a pivot away. When it is singular, or infeasible at the new stage (the active set changed
-// because a new row became violated), the solve starts cold.
+// or a pivot away. When the new stage makes it primal infeasible (a row outside it became
+// violated) its multipliers, which depend on J and M alone, have usually stayed >= 0, and the dual
+// simplex continues from it (small_lp.hpp), a pivot or two instead of the ~n of a cold restart.
+// When it is singular, or neither primal nor dual feasible, the solve starts cold.
 //
 // The warm basis is a cache of the last solve, not a mode: it changes the work, not the answer,
 // wherever the LP's optimal q_ddot is unique (the generic case), because the answer is computed
@@ -24,10 +27,11 @@
 // last bit). Where it is not unique (an optimal edge rather than a vertex), any optimal vertex is
 // an answer, with the same t.
 //
-// Counters: solves (LP solves, one a stage), iterations (simplex pivots, warm and cold),
-// warm_starts (stages where the warm basis held: it was nonsingular and feasible and the simplex
-// from it reached the optimum), cold_starts (the rest, the first stage included),
-// degenerate_pivots (pivots of zero length).
+// Counters: solves (LP solves, one a stage), iterations (simplex pivots, primal and dual, warm and
+// cold), warm_starts (stages where the warm basis held: it was nonsingular, and feasible or dual
+// feasible, and the simplex from it reached the optimum), cold_starts (the rest, the first stage
+// included), degenerate_pivots (pivots of zero length), dual_continuations (warm starts continued by
+// the dual simplex from a primal infeasible basis), dual_pivots (their pivots).
 #include <cmath>
 #include <string>
 
@@ -47,6 +51,12 @@ struct LpInfLocalOptions {
   // Pivots per LP solve: a cold start takes about n (see the top), a warm one usually none.
   int max_iterations = 100;
   bool warm_start = true;   // start from the previous solve's optimal basis
+  // A warm basis that the new stage makes primal infeasible (a row outside it became violated) but
+  // whose multipliers are still >= 0 is continued by the dual simplex instead of a cold restart.
+  bool dual_simplex = true;
+  // Pivots between fresh factorisations of the simplex basis (product-form updates in between;
+  // small_lp.hpp, where the default is measured).
+  int refactor_every = 32;
   double min_rcond = 1e-3;  // J is singular below this sigma_min / sigma_max (as ipopt-inf-local, hs-pinv)
 
   static void declare(OptionBinder<LpInfLocalOptions>& b) {
@@ -57,6 +67,10 @@ struct LpInfLocalOptions {
               "simplex pivots per LP solve; more is a not_converged status", 1, 100000);
     b.boolean("warm_start", &LpInfLocalOptions::warm_start,
               "start from the previous solve's optimal set of active torque rows (cold when it is infeasible or singular)");
+    b.boolean("dual_simplex", &LpInfLocalOptions::dual_simplex,
+              "continue from a primal infeasible, dual feasible warm basis by the dual simplex (else start cold)");
+    b.integer("refactor_every", &LpInfLocalOptions::refactor_every,
+              "simplex pivots between fresh factorisations of the basis (product-form updates in between)", 1, 64);
     b.real("min_rcond", &LpInfLocalOptions::min_rcond,
            "J counts as singular when sigma_min/sigma_max of J is below this", Range::open(0.0, 1.0));
   }
@@ -68,6 +82,8 @@ class LpInfLocal final : public LocalMethod {
   explicit LpInfLocal(const Options& o) : options_(o) {
     settings_.tol = o.tol;
     settings_.max_iterations = o.max_iterations;
+    settings_.refactor_every = o.refactor_every;
+    settings_.dual_start = o.dual_simplex;
   }
 
   void reset(const Problem& p) override {
@@ -77,13 +93,13 @@ class LpInfLocal final : public LocalMethod {
     down_ = p.robot.tau_min.cwiseAbs();
     lq_.resize(n);
     qdd0_.resize(n);
-    lp_.resize(n + 1, 2, 2 * n);
+    lp_.resize(n + 1, 2, 2 * n, options_.refactor_every);
     lp_.c.setZero();
     lp_.c[n] = 1.0;
     lp_.G.col(n).setConstant(-1.0);
     warm_basis_.resize(n - 1);
     have_warm_ = false;
-    solves_ = iterations_ = warm_starts_ = cold_starts_ = degenerate_ = 0;
+    solves_ = iterations_ = warm_starts_ = cold_starts_ = degenerate_ = dual_continuations_ = dual_pivots_ = 0;
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
@@ -107,13 +123,18 @@ class LpInfLocal final : public LocalMethod {
       out = lp_.solve(settings_);
       iterations_ += lp_.iterations();
       degenerate_ += lp_.degenerate_steps();
-      if (out == SmallLpOutcome::optimal) ++warm_starts_;
+      dual_pivots_ += lp_.dual_iterations();
+      if (out == SmallLpOutcome::optimal) {
+        ++warm_starts_;
+        if (lp_.dual_iterations() > 0) ++dual_continuations_;
+      }
     }
     if (out != SmallLpOutcome::optimal) {
       cold_start(s);
       out = lp_.solve(settings_);
       iterations_ += lp_.iterations();
       degenerate_ += lp_.degenerate_steps();
+      dual_pivots_ += lp_.dual_iterations();
       ++cold_starts_;
     }
     have_warm_ = false;
@@ -137,7 +158,9 @@ class LpInfLocal final : public LocalMethod {
             {"iterations", iterations_},
             {"warm_starts", warm_starts_},
             {"cold_starts", cold_starts_},
-            {"degenerate_pivots", degenerate_}};
+            {"degenerate_pivots", degenerate_},
+            {"dual_continuations", dual_continuations_},
+            {"dual_pivots", dual_pivots_}};
   }
 
  private:
@@ -185,6 +208,7 @@ class LpInfLocal final : public LocalMethod {
   Eigen::VectorXi warm_basis_;
   bool have_warm_ = false;
   long solves_ = 0, iterations_ = 0, warm_starts_ = 0, cold_starts_ = 0, degenerate_ = 0;
+  long dual_continuations_ = 0, dual_pivots_ = 0;
 };
 
 }  // namespace
