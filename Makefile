@@ -66,7 +66,8 @@ fuzz: deps
 	cd build-fuzz && ./fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus
 
 # Google Benchmark micro-benchmarks: the model's pieces, the floor and one step of every local method
-# on generated chains, then each method's ratio to the floor and the fitted exponents in n.
+# on generated chains, then each method's ratio to the floor and the fitted exponents in n, then
+# lp-inf-local against GLPK and CLP on the same LPs (MICRO_ARGS=--benchmark_filter=^lp/ for that alone).
 # Extra flags for the benchmark go in MICRO_ARGS (e.g. MICRO_ARGS=--benchmark_filter=step/).
 .PHONY: bench-micro
 bench-micro: deps

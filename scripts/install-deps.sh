@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev       # JSON
   libgtest-dev libgmock-dev # unit tests
   libbenchmark-dev         # micro-benchmarks
+  libglpk-dev coinor-libclp-dev # benchmark-only comparators (rrb_micro)
   libcli11-dev             # command line
   libssl-dev               # SHA-256 of problem content
   libmujoco-dev            # independent dynamics reference for the model tests

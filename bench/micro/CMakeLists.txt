@@ -1,5 +1,11 @@
 # Google Benchmark micro-benchmarks of the model's pieces and one step of every local method
-# (`make bench-micro`).
+# (`make bench-micro`), and lp-inf-local against GLPK and CLP (lp_peers.cpp).
 find_package(benchmark REQUIRED)
-add_executable(rrb_micro micro.cpp)
-target_link_libraries(rrb_micro PRIVATE rrb_bench benchmark::benchmark rrb_warnings)
+# GLPK and CLP are benchmark-only comparators: linked to rrb_micro alone, never to the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+add_executable(rrb_micro micro.cpp lp_peers.cpp)
+target_include_directories(rrb_micro PRIVATE ${GLPK_INCLUDE_DIR})
+target_link_libraries(rrb_micro PRIVATE rrb_bench benchmark::benchmark rrb_warnings PkgConfig::CLP ${GLPK_LIBRARY})

@@ -15,7 +15,8 @@
 // "method/M/n", begin_step and the four evaluate calls alone on the stages' data evaluated
 // beforehand. After the runs the main prints the pieces' CPU times, each method at n = 3 against the
 // floor (per stage: step / (4 floor), the floor being one stage's least work) and the fitted
-// exponent p of CPU time ~ n^p of each piece and method. Usual Google Benchmark flags apply
+// exponent p of CPU time ~ n^p of each piece and method, then lp-inf-local against GLPK and CLP
+// ("lp/...", bench/micro/lp_peers.cpp). Usual Google Benchmark flags apply
 // (--benchmark_filter, --benchmark_repetitions: with repetitions the medians are used).
 #include <benchmark/benchmark.h>
 
@@ -29,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/micro/lp_peers.hpp"
 #include "bench/rollout.hpp"
 #include "problems/generate.hpp"
 #include "problems/load.hpp"
@@ -245,6 +247,7 @@ class Collector final : public benchmark::ConsoleReporter {
   std::map<std::string, Result> results;  // by benchmark name
 
   void ReportRuns(const std::vector<Run>& runs) override {
+    lp_peers::collect(runs);
     for (const Run& r : runs) {
       const std::string name = r.run_name.str();
       if (!keys().count(name)) continue;
@@ -404,9 +407,11 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   rrb::register_all();
+  rrb::lp_peers::register_all();
   rrb::Collector collector;
   benchmark::RunSpecifiedBenchmarks(&collector);
   rrb::print_summary(collector);
+  rrb::lp_peers::print_summary();
   benchmark::Shutdown();
   return 0;
 }
