@@ -15,7 +15,7 @@
 #include <regex>
 #include <sstream>
 
-#include "problems/json_input.hpp"
+#include "problems/io/json_input.hpp"
 
 namespace rrb {
 
