@@ -1,7 +1,9 @@
-// The report (bench/report.hpp): every plot linked from index.md exists, as a PNG that decodes to
-// the size its SVG declares and is not blank, and as an SVG; a crashed run without a summary is a
-// failure, not a crash of the report; the shifted geometric mean, the performance profiles and the
-// scaling exponent in the tables agree with a recomputation here; a missing gnuplot is a clear error.
+// The report (bench/report/report.hpp): every plot linked from index.md exists, as a PNG that
+// decodes to the size its SVG declares and is not blank, and as an SVG; a crashed run without a
+// summary is a failure, not a crash of the report; the shifted geometric mean, the performance
+// profiles and the scaling exponent in the tables agree with a recomputation here; every method
+// keeps one style in every plot and coinciding curves share one legend entry; no string from a
+// results file runs as gnuplot code; a missing gnuplot is a clear error.
 #include <gtest/gtest.h>
 #include <png.h>
 #include <unistd.h>
@@ -18,8 +20,10 @@
 #include <sstream>
 
 #include "problems/io/problem_file.hpp"
+#include "bench/report/gnuplot.hpp"
 #include "bench/report/report.hpp"
 #include "bench/record/results_io.hpp"
+#include "bench/run/method_spec.hpp"
 #include "bench/run/runner.hpp"
 
 namespace rrb {
@@ -153,6 +157,27 @@ void check_plots(const fs::path& dir, const std::map<std::string, bool>& plots) 
   }
 }
 
+// A record of a suite cell that measured nothing: identity and status only.
+RunRecord unmeasured(const RunRecord& like, Status status, const std::string& label, const std::string& message) {
+  RunRecord r;
+  r.problem = like.problem;
+  r.problem_sha256 = like.problem_sha256;
+  r.dof = like.dof;
+  r.method = like.method;
+  r.label = label;
+  r.options = like.options;
+  r.kind = RunKind::unknown;
+  r.status = status;
+  r.message = message;
+  r.measured = false;
+  r.cell = CellInfo{std::string(64, 'a'), "test", 7, false, 0.0};
+  return r;
+}
+
+RunRecord run_spec(const Problem& p, const std::string& spec, const RolloutOptions& o) {
+  return execute_run(p, parse_method_spec(spec, "test", spec), o);
+}
+
 // ---------------------------------------------------------------------------------------------
 // A report of real runs on the paper's problem, with series, and one crashed cell.
 
@@ -162,26 +187,15 @@ class RealRuns : public ::testing::Test {
     const Problem p = load_catalogue_problem("paper-3r");
     RolloutOptions o;
     o.record_series = true;
-    json runs = json::array();
+    std::vector<RunRecord> runs;
     for (const char* spec : {"hs-pinv", "tma", "tma:r=0.3", "weighted-pinv:w=1", "weighted-pinv:w=2"})
-      runs.push_back(execute_run(p, parse_method_spec(spec), o));
+      runs.push_back(run_spec(p, spec, o));
     // A suite cell whose process died: identity and status only, no summary, no series.
-    json crashed = {{"problem", p.name},
-                    {"problem_sha256", p.sha256},
-                    {"dof", 3},
-                    {"solver", "tma"},
-                    {"label", "tma:r=0.4"},
-                    {"options", runs[1]["options"]},
-                    {"repeat", 1},
-                    {"kind", "unknown"},
-                    {"status", "crash"},
-                    {"message", "the cell's process was killed by signal 9 (SIGKILL)"},
-                    {"cell", {{"key", "0123"}, {"index", 7}}},
-                    {"timing_comparable", true}};
-    crashed["options"]["r"] = 0.4;
+    RunRecord crashed = unmeasured(runs[1], Status::crash, "tma:r=0.4", "the cell's process was killed by signal 9");
+    crashed.options["r"] = 0.4;
     runs.push_back(crashed);
     dir_ = new fs::path(fresh_dir("real"));
-    write_report(results_document(runs), "test.json", dir_->string());
+    write_report(new_document(std::move(runs)), "test.json", dir_->string());
     md_ = new std::string(read(*dir_ / "index.md"));
   }
   static void TearDownTestSuite() {
@@ -239,55 +253,62 @@ TEST_F(RealRuns, PaperTablesBesideThePapersValues) {
 struct Synthetic {
   const char* label;
   int dof;
-  const char* status;
-  double time_us, peak;  // NaN: not in the summary
+  Status status;
+  double time_us, peak;  // NaN: not measured
   bool summary;
   double time_limit_s;  // 0: none recorded
 };
 
 const double nan = std::numeric_limits<double>::quiet_NaN();
-const Synthetic kSet[] = {{"A", 3, "ok", 2.0, 0.5, true, 0},   {"A", 4, "ok", 4.5, 0.6, true, 0},
-                          {"A", 8, "ok", 9.0, 0.7, true, 0},   {"B", 3, "ok", 20.0, 0.4, true, 0},
-                          {"B", 4, "ok", 30.0, 0.9, true, 0},  {"B", 8, "time_limit", nan, nan, true, 0.01},
-                          {"C", 3, "ok", 1.0, 2.0, true, 0},   {"C", 4, "crash", nan, nan, false, 0},
-                          {"C", 8, "ok", 100.0, 0.35, true, 0}};
-constexpr double kSteps = 1000;  // every ok run's steps
+const Synthetic kSet[] = {
+    {"A", 3, Status::ok, 2.0, 0.5, true, 0},   {"A", 4, Status::ok, 4.5, 0.6, true, 0},
+    {"A", 8, Status::ok, 9.0, 0.7, true, 0},   {"B", 3, Status::ok, 20.0, 0.4, true, 0},
+    {"B", 4, Status::ok, 30.0, 0.9, true, 0},  {"B", 8, Status::time_limit, nan, nan, true, 0.01},
+    {"C", 3, Status::ok, 1.0, 2.0, true, 0},   {"C", 4, Status::crash, nan, nan, false, 0},
+    {"C", 8, Status::ok, 100.0, 0.35, true, 0}};
+constexpr int kSteps = 1000;  // every ok run's steps
 constexpr int kRepeatB8 = 2;
 
-json synthetic_document() {
-  json runs = json::array();
+RunRecord synthetic_record(const std::string& problem, int dof, const std::string& label, Status status) {
+  RunRecord r;
+  r.problem = problem;
+  r.problem_sha256 = "sha-" + problem;
+  r.dof = dof;
+  r.method = label;
+  r.label = label;
+  r.status = status;
+  return r;
+}
+
+ResultsDocument synthetic_document() {
+  std::vector<RunRecord> runs;
   for (const Synthetic& s : kSet) {
     const std::string problem =
         std::string("p").append(std::to_string(s.dof));  // (not "p" + ...: GCC 12's -Wrestrict false positive)
-    json r = {{"problem", problem},
-              {"problem_sha256", "sha-" + problem},
-              {"dof", s.dof},
-              {"solver", s.label},
-              {"label", s.label},
-              {"kind", "local"},
-              {"options", json::object()},
-              {"status", s.status},
-              {"message", ""},
-              {"repeat", kRepeatB8}};
-    if (s.summary) {
-      if (std::string(s.status) == "ok")
-        r["summary"] = {{"eps_mean", 0.3},         {"beta_mean", 0.2},
-                        {"tau_norm_peak", s.peak}, {"path_error_max", 1e-12},
-                        {"steps", kSteps},         {"time_per_step_us", {{"median", s.time_us}, {"p95", s.time_us}}}};
-      else
-        r["summary"] = {{"steps", 37}};  // partial: cut short by the limit
+    RunRecord r = synthetic_record(problem, s.dof, s.label, s.status);
+    r.repeat = kRepeatB8;
+    r.measured = s.summary;
+    if (s.summary && s.status == Status::ok) {
+      r.summary.eps_mean = 0.3;
+      r.summary.beta_mean = 0.2;
+      r.summary.tau_norm_peak = s.peak;
+      r.summary.path_error_max = 1e-12;
+      r.summary.steps = kSteps;
+      r.summary.time_per_step.median_us = r.summary.time_per_step.p95_us = s.time_us;
+    } else if (s.summary) {
+      r.summary.steps = 37;  // partial: cut short by the limit
     }
-    if (s.time_limit_s > 0) r["cell"] = {{"key", "k"}, {"index", 5}, {"time_limit_s", s.time_limit_s}};
-    runs.push_back(r);
+    if (s.time_limit_s > 0) r.cell = CellInfo{std::string(64, 'b'), "test", 5, false, s.time_limit_s};
+    runs.push_back(std::move(r));
   }
-  return results_document(runs);
+  return new_document(std::move(runs));
 }
 
 // The times each failure counts at, by the report's documented rules, worked out by hand:
 // B on p8 recorded a 0.01 s limit: 0.01 s / 2 repetitions / 1000 steps = 5 us a step;
 // C on p4 recorded none: 10 times the worst ok time on p4 (B's 30 us) = 300 us.
 double time_counted(const Synthetic& s) {
-  if (std::string(s.status) == "ok") return s.time_us;
+  if (s.status == Status::ok) return s.time_us;
   if (std::string(s.label) == "B") return 0.01 * 1e6 / kRepeatB8 / kSteps;
   return 10 * 30.0;
 }
@@ -349,7 +370,7 @@ void check_profile(const std::string& md, const std::string& heading, double Syn
       for (int dof : {3, 4, 8}) {
         double best = 1e300, mine = std::numeric_limits<double>::infinity();
         for (const Synthetic& s : kSet)
-          if (s.dof == dof && std::string(s.status) == "ok") {
+          if (s.dof == dof && s.status == Status::ok) {
             best = std::min(best, s.*metric);
             if (std::string(s.label) == label) mine = s.*metric;
           }
@@ -393,20 +414,21 @@ TEST_F(SyntheticSet, ScalingExponentIsTheLogLogSlope) {
 // A run that ended early still measured the cost of its steps: it counts in the scaling fit (and is
 // counted as not ok there); one with too few steps, or a whole-path run, does not.
 TEST(Report, ScalingCountsRunsThatEndedEarly) {
-  json runs = json::array();
-  const auto add = [&](int dof, const char* status, double steps, double us, const char* kind = "local") {
-    const std::string problem = std::string("q").append(std::to_string(dof));
-    runs.push_back({{"problem", problem}, {"problem_sha256", "sha-" + problem}, {"dof", dof}, {"solver", "D"},
-                    {"label", "D"}, {"kind", kind}, {"options", json::object()}, {"status", status}, {"message", ""},
-                    {"summary", {{"steps", steps}, {"time_per_step_us", {{"median", us}, {"p95", us}}}}}});
+  std::vector<RunRecord> runs;
+  const auto add = [&](int dof, Status status, int steps, double us, RunKind kind = RunKind::local) {
+    RunRecord r = synthetic_record(std::string("q").append(std::to_string(dof)), dof, "D", status);
+    r.kind = kind;
+    r.summary.steps = steps;
+    r.summary.time_per_step.median_us = r.summary.time_per_step.p95_us = us;
+    runs.push_back(r);
   };
-  add(3, "ok", 1000, 3.0);
-  add(6, "solver_error", 400, 12.0);  // diverged after 400 steps: counts
-  add(12, "ok", 1000, 48.0);
-  add(24, "singular", 2, 1e6);        // two steps: too few to count
-  add(24, "ok", 100, 1e6, "whole_path");
+  add(3, Status::ok, 1000, 3.0);
+  add(6, Status::solver_error, 400, 12.0);  // diverged after 400 steps: counts
+  add(12, Status::ok, 1000, 48.0);
+  add(24, Status::singular, 2, 1e6);        // two steps: too few to count
+  add(24, Status::ok, 100, 1e6, RunKind::whole_path);
   const fs::path dir = fresh_dir("scaling_early");
-  write_report(results_document(runs), "early.json", dir.string());
+  write_report(new_document(std::move(runs)), "early.json", dir.string());
   const auto table = table_after(read(dir / "index.md"), "## Scaling");
   ASSERT_TRUE(table.count("D"));
   EXPECT_EQ(table.at("D")[1], "3");                     // n = 3, 6, 12
@@ -416,51 +438,311 @@ TEST(Report, ScalingCountsRunsThatEndedEarly) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Malformed and partial runs are reported as they are, never a crash.
+// Partial runs are reported as they are, never a crash. (Malformed JSON runs, entries that are not
+// objects, a summary or options of the wrong type, are refused by the record reader, run_from_json,
+// and can no longer reach the report; what can reach it is tested here: runs without a summary,
+// without series or with an inconsistent one, with non-finite values, with events whose
+// method-defined data is not what the report expects, and with names that need escaping.)
 
-TEST(Report, MalformedRunsDoNotStopTheReport) {
+TEST(Report, PartialRunsDoNotStopTheReport) {
   const Problem p = load_catalogue_problem("paper-3r");
   RolloutOptions o;
   o.record_series = true;
-  const json good = execute_run(p, parse_method_spec("hs-pinv"), o);
-  json runs = json::array({good, 42, json::object(), json{{"status", "crash"}}});
-  json r = good;
-  r["label"] = "summary-not-an-object";
-  r["summary"] = "oops";
-  r["options"] = json::array({1, 2});
+  const RunRecord good = run_spec(p, "hs-pinv", o);
+  std::vector<RunRecord> runs{good, unmeasured(good, Status::crash, "crashed", "")};
+  RunRecord r = good;
+  r.label = "no-series";
+  r.series = Series{};
   runs.push_back(r);
   r = good;
-  r["label"] = "inconsistent-series";
-  r["series"]["tau_norm"][5] = json::array({1.0});
+  r.label = "inconsistent-series";
+  r.series.tau_norm.conservativeResize(Eigen::NoChange, r.series.tau_norm.cols() - 1);
   runs.push_back(r);
   r = good;
-  r["label"] = "nulls-and-zeros";
-  r["series"]["beta"][3] = nullptr;
-  r["series"]["path_error"] = std::vector<double>(r["series"]["t"].size(), 0.0);
-  r["events"] = json::array({1, {{"type", "modification"}}, {{"type", "modification"}, {"data", "x"}}});
+  r.label = "nulls-and-zeros";
+  r.series.beta[3] = nan;
+  r.series.path_error.assign(r.series.t.size(), 0.0);
+  r.events = {Event{0.0, "modification", json::object()}, Event{0.1, "modification", "x"}};
   runs.push_back(r);
   r = good;
-  r["label"] = "partial-time-limit";
-  r["status"] = "time_limit";
-  r["summary"] = {{"steps", "many"}};
-  r["cell"] = {{"time_limit_s", "soon"}};
+  r.label = "partial-time-limit";
+  r.status = Status::time_limit;
+  r.summary = RunSummary{};
+  r.summary.steps = 37;
   runs.push_back(r);
   r = good;
-  r["label"] = "\"quoted\" \\ and | bar";
-  r["problem"] = nullptr;
-  r["problem_sha256"] = nullptr;
-  r["dof"] = "three";
+  r.label = "\"quoted\" \\ and | bar";
+  r.problem = "";
+  r.problem_sha256 = "";
+  r.dof = 0;
   runs.push_back(r);
-  json doc = results_document(runs);
-  doc["provenance"] = "not an object";
-  const fs::path dir = fresh_dir("malformed");
-  ASSERT_NO_THROW(write_report(doc, "malformed.json", dir.string()));
+  ResultsDocument doc = new_document(std::move(runs));
+  doc.provenance = "not an object";
+  const fs::path dir = fresh_dir("partial");
+  ASSERT_NO_THROW(write_report(doc, "partial.json", dir.string()));
   const std::string md = read(dir / "index.md");
-  EXPECT_NE(md.find("1 entry of `runs` is not an object"), std::string::npos);
   const auto table = table_after(md, "## Runs");
-  EXPECT_EQ(table.size(), 8u);  // every object of runs
-  EXPECT_EQ(table.at("3")[4], "crash");
+  EXPECT_EQ(table.size(), 7u);  // every run
+  EXPECT_EQ(table.at("1")[4], "crash");
+  EXPECT_EQ(table.at("1")[5], "-");
+  EXPECT_EQ(table.at("2")[10], "no");  // no series
+  EXPECT_EQ(table.at("3")[10], "no");  // inconsistent: not drawn
+  EXPECT_EQ(table.at("4")[10], "yes");
+  EXPECT_EQ(table.at("6")[2], "3");  // no dof recorded: the series' joints
   check_plots(dir, linked_plots(md));
+  remove_unless_kept(dir);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Styles: eleven methods and more on one problem, three of whose curves coincide.
+
+constexpr int kNodes = 41;
+
+// A run with a made-up series: level sets the curves apart (beta, eps, torques and path error).
+RunRecord series_record(const std::string& problem, const std::string& method, double level) {
+  RunRecord r = synthetic_record(problem, 3, method, Status::ok);
+  r.problem_sha256 = "";
+  Series& s = r.series;
+  s.tau_norm.resize(3, kNodes);
+  s.q.resize(3, kNodes);
+  for (int k = 0; k < kNodes; ++k) {
+    const double t = 0.01 * k;
+    s.t.push_back(t);
+    s.beta.push_back(level + 0.05 * std::sin(10 * t));
+    s.eps.push_back(0.3 + level * 0.1);
+    s.path_error.push_back(level * 1e-9 * (1 + t));
+    for (int i = 0; i < 3; ++i) {
+      s.tau_norm(i, k) = (0.2 + 0.1 * i) * (1 + level) * std::cos(t + i);
+      s.q(i, k) = 0.1 * i + t;
+    }
+  }
+  r.summary.steps = kNodes - 1;
+  r.summary.nodes = kNodes;
+  r.summary.beta_mean = level;
+  r.summary.tau_norm_peak = 0.5 + level;
+  r.summary.time_per_step.median_us = 10 + 100 * level;
+  return r;
+}
+
+const char* const kMethods[] = {"tma",           "weighted-pinv",   "hs-pinv",         "hs-min-torque",
+                                "hs-min-torque-range", "hs-inertia-pinv", "nk-inv-inertia", "lp-inf-local",
+                                "ipopt-inf-local", "nlopt-inf-local", "ipopt-inf-global", "mystery-method"};
+const std::set<std::string> kCoinciding = {"lp-inf-local", "ipopt-inf-local", "nlopt-inf-local"};
+
+// Each method's level; the three local infinity-norm methods differ by 1e-12 relative (coincide),
+// hs-min-torque-range is hs-min-torque's level plus 1e-3 (does not).
+double level_of(std::size_t i) {
+  const std::string m = kMethods[i];
+  if (kCoinciding.count(m)) return 0.55 * (1 + 1e-12 * static_cast<double>(i));  // no other method's level
+  if (m == "hs-min-torque-range") return 0.1 * 3 + 1e-3;
+  return 0.1 * static_cast<double>(i);
+}
+
+class ManyMethods : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::vector<RunRecord> runs;
+    for (const char* problem : {"P", "Q"})
+      for (std::size_t i = 0; i < std::size(kMethods); ++i) {
+        RunRecord r = series_record(problem, kMethods[i], level_of(i));
+        if (std::string(problem) == "Q") r.series = Series{};  // a second problem for the profiles
+        runs.push_back(r);
+      }
+    dir_ = new fs::path(fresh_dir("many"));
+    write_report(new_document(std::move(runs)), "many.json", dir_->string());
+    md_ = new std::string(read(*dir_ / "index.md"));
+  }
+  static void TearDownTestSuite() {
+    remove_unless_kept(*dir_);
+    delete dir_;
+    delete md_;
+  }
+  static fs::path* dir_;
+  static std::string* md_;
+};
+fs::path* ManyMethods::dir_ = nullptr;
+std::string* ManyMethods::md_ = nullptr;
+
+// The plot elements of a gnuplot script: (title, with clause) of each titled curve.
+std::vector<std::pair<std::string, std::string>> titled_curves(const std::string& script) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::regex element(R"( with (.*?) title '((?:[^']|'')*)')");
+  for (auto it = std::sregex_iterator(script.begin(), script.end(), element); it != std::sregex_iterator(); ++it)
+    out.emplace_back((*it)[2], (*it)[1]);
+  return out;
+}
+
+std::string style_key(const std::string& with) {
+  std::smatch lc, dt;
+  std::regex_search(with, lc, std::regex(R"(lc rgb '(#[0-9a-f]{6})')"));
+  std::regex_search(with, dt, std::regex(R"(dt (\d+))"));
+  return std::string(lc.empty() ? "?" : lc[1].str()) + " dt " + (dt.empty() ? "1" : dt[1].str());
+}
+
+TEST_F(ManyMethods, EveryMethodKeepsOneDistinctStyleInEveryPlot) {
+  std::map<std::string, std::set<std::string>> styles;  // method -> styles it is drawn with
+  int scripts = 0;
+  for (const auto& e : fs::directory_iterator(*dir_ / "data")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".gp" || (name.rfind("overlay-", 0) != 0 && name.rfind("profile-", 0) != 0)) continue;
+    ++scripts;
+    for (const auto& [title, with] : titled_curves(read(e.path()))) {
+      const std::string first = title.substr(0, title.find(" = "));  // a joint entry: its first method's style
+      styles[first].insert(style_key(with));
+    }
+  }
+  EXPECT_EQ(scripts, 6);  // four overlays, two profiles
+  std::set<std::string> used;
+  for (const auto& [method, s] : styles) {
+    SCOPED_TRACE(method);
+    EXPECT_EQ(s.size(), 1u) << "drawn in more than one style";
+    EXPECT_TRUE(used.insert(*s.begin()).second) << "the same style as another method: " << *s.begin();
+  }
+  EXPECT_EQ(styles.size(), std::size(kMethods) - 2);  // the three that coincide are one entry
+}
+
+TEST_F(ManyMethods, CoincidingCurvesShareOneEntryAndFamiliesGetPanels) {
+  for (const char* quantity : {"beta", "eps", "peak", "path-error"}) {
+    SCOPED_TRACE(quantity);
+    const std::string gp = read(*dir_ / "data" / ("overlay-P-" + std::string(quantity) + ".gp"));
+    const auto curves = titled_curves(gp);
+    std::map<std::string, int> titles;
+    for (const auto& c : curves) ++titles[c.first];
+    EXPECT_EQ(titles["lp-inf-local = ipopt-inf-local = nlopt-inf-local"], 1);
+    for (const char* m : {"ipopt-inf-local", "nlopt-inf-local", "lp-inf-local"}) EXPECT_EQ(titles.count(m), 0u) << m;
+    EXPECT_EQ(titles["hs-min-torque"], 1);  // 1e-3 apart: two curves
+    EXPECT_EQ(titles["hs-min-torque-range"], 1);
+    EXPECT_EQ(curves.size(), std::size(kMethods) - 2);
+    EXPECT_NE(gp.find("set multiplot layout 2,2"), std::string::npos);
+    for (const char* family : {"paper", "hollerbach-suh", "optimisation", "other"})
+      EXPECT_NE(gp.find("set title 'family: " + std::string(family) + "'"), std::string::npos) << family;
+  }
+  // The profiles' curves coincide too (the same ratios on both problems).
+  const auto profile = titled_curves(read(*dir_ / "data" / "profile-time.gp"));
+  EXPECT_TRUE(std::any_of(profile.begin(), profile.end(), [](const auto& c) {
+    return c.first == "lp-inf-local = ipopt-inf-local = nlopt-inf-local";
+  }));
+  const auto plots = linked_plots(*md_);
+  check_plots(*dir_, plots);
+  for (const auto& [stem, svg] : plots)  // committed PNGs stay modest
+    EXPECT_LT(fs::file_size(*dir_ / (stem + ".png")), 200u * 1024u) << stem;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Security: a results file may come from someone else. No string of it runs as gnuplot code.
+
+// Strings that would run a command, end a command or expand a macro if gnuplot took them as code.
+const std::vector<std::string> kHostile = {
+    "`touch PWNED1`",
+    "system(\"touch PWNED2\")",
+    "'; system('touch PWNED3') #",
+    "a\nsystem('touch PWNED4')",
+    "b\r\n`touch PWNED5`\n",
+    "c; print system('touch PWNED6'); d",
+    "back\\slash\\' . system(\"touch PWNED7\") . '\\",
+    "@evil",
+    "\"; system(\"touch PWNED8\"); \"",
+    "'' ''' } { `touch PWNED9` $1 %s",
+};
+
+std::vector<std::string> pwned_files(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().rfind("PWNED", 0) == 0) found.push_back(e.path().string());  // touch's files
+  return found;
+}
+
+// The escaping function against gnuplot itself: each string printed back as it is (control
+// characters as spaces), at the top level and inside a block, with a macro `evil` defined.
+TEST(Gnuplot, QuotedStringsAreDataNotCode) {
+  const fs::path dir = fresh_dir("quote");
+  std::string script = "evil = \"system('touch PWNED10')\"\n";
+  std::string expected;
+  for (const std::string& s : kHostile) {
+    script += "print " + gnuplot::quote(s) + "\n";
+    script += "do for [i in \"1\"] {\n  set title " + gnuplot::quote(s) + "\n  print " + gnuplot::quote(s) + "\n}\n";
+    std::string shown;
+    for (char c : s) shown += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
+    expected += shown + "\n" + shown + "\n";
+  }
+  { std::ofstream(dir / "quote.gp") << script; }
+  const std::string command = "cd '" + dir.string() + "' && gnuplot quote.gp > out.txt 2> err.txt";
+  EXPECT_EQ(std::system(command.c_str()), 0) << read(dir / "err.txt");
+  EXPECT_EQ(read(dir / "out.txt") + read(dir / "err.txt"), expected);  // (gnuplot's print writes to stderr)
+  EXPECT_TRUE(pwned_files(dir).empty());
+  EXPECT_FALSE(gnuplot::safe_name("a b"));
+  EXPECT_FALSE(gnuplot::safe_name("../x"));
+  EXPECT_FALSE(gnuplot::safe_name(".hidden"));
+  EXPECT_FALSE(gnuplot::safe_name("x'y"));
+  EXPECT_TRUE(gnuplot::safe_name("history-p_3r-tma_r_0.3-2.dat"));
+  fs::remove_all(dir);
+}
+
+// A whole report from a document whose every string is hostile: problem names, labels, method
+// names, option names and values, messages, event types; drawn in a temporary working folder.
+TEST(Report, HostileStringsNeverRunInGnuplot) {
+  const fs::path dir = fresh_dir("hostile");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  std::vector<RunRecord> runs;
+  for (std::size_t i = 0; i < kHostile.size(); ++i) {
+    // Series on the first problem (histories, overlays), summaries on three of 3, 4, 8 joints (scaling,
+    // profiles), two values of an option with a hostile name (a sweep), hostile option values.
+    const std::string& h = kHostile[i];
+    const std::string& problem = kHostile[i % 3];
+    RunRecord r = series_record(problem, h, 0.05 * static_cast<double>(i));
+    r.label = h + " label";
+    r.message = h;
+    r.dof = 3;
+    runs.push_back(r);
+    for (int dof : {4, 8}) {
+      RunRecord s = synthetic_record(kHostile[(i + 1) % 3] + std::to_string(dof), dof, h, Status::ok);
+      s.label = r.label;
+      s.summary.steps = 100;
+      s.summary.time_per_step.median_us = dof * (1.0 + static_cast<double>(i));
+      s.summary.tau_norm_peak = 0.5;
+      runs.push_back(s);
+    }
+    for (double v : {1.0, 2.0}) {
+      RunRecord s = r;
+      s.options = {{h, v}, {"mode", kHostile[(i + 2) % kHostile.size()]}};
+      s.label = h + " sweep";
+      runs.push_back(s);
+    }
+  }
+  // The paper's tables: TMA on paper-3r over r, in two lines named by a hostile option value.
+  for (const std::string& mode : {kHostile[0], kHostile[2]})
+    for (double rv : {0.2, 0.3}) {
+      RunRecord t = series_record("paper-3r", "tma", rv);
+      t.label = "tma " + mode;
+      t.options = {{"r", rv}, {"mode", mode}};
+      t.events = {Event{0.0, kHostile[3], {{"x", kHostile[4]}}},
+                  Event{0.0, "modification", {{"iterations", 9}, {"beta_after", 0.2}, {"converged", true}}}};
+      runs.push_back(t);
+    }
+  const fs::path out = dir / "report";
+  EXPECT_NO_THROW(write_report(new_document(std::move(runs)), kHostile[0] + ".json", out.string()));
+  fs::current_path(cwd);
+  EXPECT_TRUE(pwned_files(dir).empty()) << pwned_files(dir).front();
+  const std::string md = read(out / "index.md");
+  ASSERT_FALSE(md.empty());
+  const auto plots = linked_plots(md);
+  for (const char* stem : {"profile-time", "scaling-time-per-step", "table2-paper-3r-tma-r"})
+    EXPECT_TRUE(plots.count(stem)) << stem;
+  EXPECT_GE(plots.size(), 20u);
+  check_plots(out, plots);
+  // The strings did reach the scripts, as data: each quoted one appears in some script.
+  std::string scripts;
+  for (const auto& e : fs::directory_iterator(out / "data"))
+    if (e.path().extension() == ".gp") scripts += read(e.path());
+  for (const std::string& s : {kHostile[0], kHostile[1], kHostile[2]}) {
+    std::string quoted = gnuplot::quote(s);
+    quoted.pop_back();  // the text goes on in a title (" label", " / ...")
+    EXPECT_NE(scripts.find(quoted), std::string::npos) << quoted;
+  }
+  // Data files are named by the program.
+  for (const auto& e : fs::directory_iterator(out / "data"))
+    EXPECT_TRUE(gnuplot::safe_name(e.path().filename().string())) << e.path().filename();
   remove_unless_kept(dir);
 }
 
@@ -484,14 +766,18 @@ TEST(Report, MissingGnuplotIsAClearError) {
   fs::remove_all(dir);
 }
 
+// A file that is not a results document stops at the record reader (the report takes a
+// ResultsDocument); an empty document is a report of no runs.
 TEST(Report, NotAResultsDocumentIsAClearError) {
-  const fs::path dir = fresh_dir("bad");
   try {
-    write_report(json{{"name", "paper-3r"}}, "problem.json", dir.string());
+    document_from_json(json{{"name", "paper-3r"}}, "problem.json");
     ADD_FAILURE() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("runs"), std::string::npos) << e.what();
   }
+  const fs::path dir = fresh_dir("empty");
+  ASSERT_NO_THROW(write_report(new_document({}), "empty.json", dir.string()));
+  EXPECT_NE(read(dir / "index.md").find("0 runs on 0 problems"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +35,7 @@ std::string read_text(const fs::path& file) {
 // The same drawing for both terminals: the loop sets the terminal, the body is written once.
 // `reset` leaves the terminal and output alone, and also works between panels of a multiplot.
 std::string script(const Figure& f) {
+  if (!safe_name(f.name)) throw std::logic_error("gnuplot figure: not a program-made name: " + quote(f.name));
   std::ostringstream o;
   o << "# " << f.name << ": written by `rrbench report`; `gnuplot " << f.name << ".gp` in this folder draws ../"
     << f.name << ".svg and ../" << f.name << ".png again.\n"
@@ -46,7 +49,7 @@ std::string script(const Figure& f) {
     << "    set terminal png size " << f.width << "," << f.height
     << " noenhanced font \"sans,10\" background \"#ffffff\"\n"
     << "  }\n"
-    << "  set output \"../" << f.name << ".\" . term\n";
+    << "  set output " << quote("../" + f.name + ".") << " . term\n";
   const bool grid = f.panels.size() > 1;
   if (grid) o << "  set multiplot layout " << f.rows << "," << f.cols << " title " << quote(f.title) << "\n";
   for (const Panel& p : f.panels) {
@@ -61,6 +64,8 @@ std::string script(const Figure& f) {
     o << "  plot ";
     for (std::size_t i = 0; i < p.lines.size(); ++i) {
       const Line& l = p.lines[i];
+      if (l.function.empty() && !safe_name(l.file))
+        throw std::logic_error("gnuplot figure " + f.name + ": not a program-made data file name: " + quote(l.file));
       o << (i ? ", \\\n       " : "") << (l.function.empty() ? quote(l.file) + " using " + l.using_ : l.function)
         << " with " << l.with << " " << (l.title.empty() ? std::string("notitle") : "title " + quote(l.title));
     }
@@ -120,23 +125,32 @@ int run_gnuplot(const fs::path& dir, const std::string& script_name, const fs::p
 }  // namespace
 
 std::string quote(const std::string& text) {
-  std::string q = "\"";
+  std::string q = "'";
   for (char c : text) {
-    if (c == '"' || c == '\\') q += '\\';
-    if (c == '\n') {
-      q += "\\n";
-      continue;
-    }
-    q += c;
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      q += ' ';
+    else if (c == '\'')
+      q += "' . \"'\" . '";  // ('' escapes a quote, but not at a string's start: 5.4 reads ''' as '' then ')
+    else
+      q += c;
   }
-  return q + "\"";
+  return q + "'";
+}
+
+bool safe_name(const std::string& name) {
+  if (name.empty() || name.front() == '.' || name.front() == '-') return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
+  });
 }
 
 void write_data(const fs::path& file, const std::vector<std::string>& header,
                 const std::vector<std::vector<double>>& columns) {
   std::ostringstream o;
   o << "#";
-  for (const auto& h : header) o << " " << h;
+  for (const auto& h : header)  // one comment line, whatever the names hold
+    for (char c : " " + h) o << (static_cast<unsigned char>(c) < 0x20 ? ' ' : c);
   o << "\n";
   const std::size_t rows = columns.empty() ? 0 : columns.front().size();
   for (const auto& c : columns)

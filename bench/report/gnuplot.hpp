@@ -32,8 +32,20 @@ struct Figure {
   std::vector<Panel> panels;
 };
 
-// A quoted gnuplot string literal.
+// `text` as a gnuplot string literal that gnuplot takes as data, never as code: every string that
+// reaches a script (titles, labels, keys, file names) goes through here. Single-quoted literals:
+// gnuplot does no backquote (`...`) command substitution and no @macro expansion inside single
+// quotes, and treats backslashes literally there. A quote in the text is the double-quoted "'"
+// joined on ('a' . "'" . 'b'): the doubled '' escape fails at a string's start (gnuplot 5.4 reads
+// ''' as an empty string and a quote). A newline would end the command (and let the rest run as a
+// new one), so control characters become spaces. The result is a string expression, accepted
+// wherever a script takes a title or label. Verified with gnuplot 5.4: tests/test_report.cpp runs
+// gnuplot on quoted strings and on a report of hostile names.
 std::string quote(const std::string& text);
+
+// True for a figure or data file name the program made: [A-Za-z0-9._-] only, not starting with '.'
+// or '-'. render() refuses any other name, so no input string becomes a file name or script text.
+bool safe_name(const std::string& name);
 
 // Writes columns (equal lengths) as a data file with a commented header line; non-finite values
 // are written as NaN, which gnuplot leaves out (a gap in a line).
