@@ -198,38 +198,6 @@ TEST(InfGlobalTranscription, ExactHessianMatchesCentralDifferencesOfTheLagrangia
   RecordProperty("hessian_fd_max_relative_error", std::to_string(worst));
 }
 
-TEST(InfGlobalTranscription, DynamicsDerivativesMatchCentralDifferences) {
-  const Problem p = load_catalogue_problem("chain-4-gravity");
-  const int n = p.robot.dof();
-  ChainWorkspace ws(p.robot);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
-  auto random = [&] { return VectorXd(VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng); })); };
-  const VectorXd q = random(), qd = random(), qdd = random();
-  MatrixXd dq(n, n), dqd(n, n), dqdd(n, n), M(n, n);
-  inverse_dynamics_derivatives(p.robot, q, qd, qdd, dq, dqd, dqdd);
-  mass_matrix(p.robot, q, ws, M);
-  EXPECT_LT((dqdd - M).norm(), 1e-12 * M.norm());  // d tau / d qdd = M, exactly
-  const double step = 1e-6;
-  VectorXd tp(n), tm(n);
-  for (int which = 0; which < 2; ++which)
-    for (int j = 0; j < n; ++j) {
-      VectorXd a = which == 0 ? q : qd, b = a;
-      a[j] += step;
-      b[j] -= step;
-      if (which == 0) {
-        inverse_dynamics(p.robot, a, qd, qdd, ws, tp);
-        inverse_dynamics(p.robot, b, qd, qdd, ws, tm);
-      } else {
-        inverse_dynamics(p.robot, q, a, qdd, ws, tp);
-        inverse_dynamics(p.robot, q, b, qdd, ws, tm);
-      }
-      const VectorXd fd = (tp - tm) / (2 * step);
-      const VectorXd ex = which == 0 ? VectorXd(dq.col(j)) : VectorXd(dqd.col(j));
-      EXPECT_LT((fd - ex).cwiseAbs().maxCoeff(), 1e-7 * (1 + ex.cwiseAbs().maxCoeff())) << which << " " << j;
-    }
-}
-
 TEST(InfGlobalTranscription, GridHoldsTheBreakpointAndFormulasAreExactOnPolynomials) {
   Problem p = load_catalogue_problem("paper-3r");
   const Transcription tr(p, 20, PathObjective::peak);

@@ -1,8 +1,10 @@
-// Unit tests of the planar-chain model (problems/planar_chain.*) against independent references:
-// finite differences of the kinematics and energies, the Lagrangian (Christoffel) form of the
-// equations of motion, an energy balance along a simulated motion and the textbook two-link arm.
+// Unit tests of the planar-chain model (problems/model/: the chain, its derivatives, inverse
+// kinematics) against independent references: finite differences of the kinematics and energies,
+// the Lagrangian (Christoffel) form of the equations of motion, an energy balance along a simulated
+// motion and the textbook two-link arm.
 #include "problems/model/planar_chain.hpp"
 #include "problems/model/inverse_kinematics.hpp"
+#include "problems/model/planar_chain_derivatives.hpp"
 
 #include <gtest/gtest.h>
 
@@ -535,6 +537,37 @@ TEST(PlanarChainInverseKinematics, HelpersInvertTheForwardKinematics) {
       const Eigen::Vector2d y = (J * J.transpose()).ldlt().solve(J * qd);
       EXPECT_LE((qd - J.transpose() * y).norm(), 1e-9 * (1.0 + qd.norm())) << name;
     }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dynamics derivatives by dual numbers (problems/model/planar_chain_derivatives.hpp) against
+// central differences of the Newton-Euler recursion.
+
+TEST(PlanarChainDerivatives, DynamicsDerivativesMatchCentralDifferences) {
+  std::mt19937 rng(3);
+  for (const auto& [name, c] : test_chains()) {
+    const int n = c.dof();
+    ChainWorkspace ws(c);
+    const VectorXd q = random_vector(rng, n, -1.5, 1.5), qd = random_vector(rng, n, -1.5, 1.5),
+                   qdd = random_vector(rng, n, -1.5, 1.5);
+    MatrixXd dq(n, n), dqd(n, n), dqdd(n, n);
+    rrb::inverse_dynamics_derivatives(c, q, qd, qdd, dq, dqd, dqdd);
+    const MatrixXd M = mass_matrix(c, q, ws);
+    EXPECT_LT((dqdd - M).norm(), 1e-12 * M.norm()) << name;  // d tau / d qdd = M, exactly
+    const double step = 1e-6;
+    for (int which = 0; which < 2; ++which)
+      for (int j = 0; j < n; ++j) {
+        VectorXd a = which == 0 ? q : qd, b = a;
+        a[j] += step;
+        b[j] -= step;
+        const VectorXd tp = which == 0 ? rnea(c, a, qd, qdd, ws) : rnea(c, q, a, qdd, ws);
+        const VectorXd tm = which == 0 ? rnea(c, b, qd, qdd, ws) : rnea(c, q, b, qdd, ws);
+        const VectorXd fd = (tp - tm) / (2 * step);
+        const VectorXd ex = which == 0 ? VectorXd(dq.col(j)) : VectorXd(dqd.col(j));
+        EXPECT_LT((fd - ex).cwiseAbs().maxCoeff(), 1e-7 * (1 + ex.cwiseAbs().maxCoeff()))
+            << name << " " << which << " " << j;
+      }
   }
 }
 

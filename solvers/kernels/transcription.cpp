@@ -6,136 +6,12 @@
 #include <map>
 #include <stdexcept>
 
+#include "problems/model/planar_chain_derivatives.hpp"
+
 namespace rrb {
 namespace {
 
 constexpr double kInf = 1e20;  // Ipopt's "no bound"
-
-// Forward-mode dual number with one derivative direction: v + d epsilon, epsilon^2 = 0.
-struct Dual {
-  double v = 0.0, d = 0.0;
-};
-inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
-inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
-inline Dual operator-(Dual a) { return {-a.v, -a.d}; }
-inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.v * b.d + a.d * b.v}; }
-inline Dual operator*(double a, Dual b) { return {a * b.v, a * b.d}; }
-inline Dual& operator+=(Dual& a, Dual b) { return a = a + b; }
-inline Dual cos(Dual a) { return {std::cos(a.v), -std::sin(a.v) * a.d}; }
-inline Dual sin(Dual a) { return {std::sin(a.v), std::cos(a.v) * a.d}; }
-
-// Hyper-dual number (forward over forward) with two directions: v + a e1 + b e2 + ab e1 e2,
-// e1^2 = e2^2 = 0; ab carries the second derivative along (e1, e2).
-struct HDual {
-  double v = 0.0, a = 0.0, b = 0.0, ab = 0.0;
-};
-inline HDual operator+(HDual x, HDual y) { return {x.v + y.v, x.a + y.a, x.b + y.b, x.ab + y.ab}; }
-inline HDual operator-(HDual x, HDual y) { return {x.v - y.v, x.a - y.a, x.b - y.b, x.ab - y.ab}; }
-inline HDual operator-(HDual x) { return {-x.v, -x.a, -x.b, -x.ab}; }
-inline HDual operator*(HDual x, HDual y) {
-  return {x.v * y.v, x.v * y.a + x.a * y.v, x.v * y.b + x.b * y.v, x.v * y.ab + x.a * y.b + x.b * y.a + x.ab * y.v};
-}
-inline HDual operator*(double k, HDual x) { return {k * x.v, k * x.a, k * x.b, k * x.ab}; }
-inline HDual& operator+=(HDual& x, HDual y) { return x = x + y; }
-// f(x) with f' = d1, f'' = d2 at x.v.
-inline HDual chain(HDual x, double f, double d1, double d2) {
-  return {f, d1 * x.a, d1 * x.b, d1 * x.ab + d2 * x.a * x.b};
-}
-inline HDual cos(HDual x) {
-  const double c = std::cos(x.v), s = std::sin(x.v);
-  return chain(x, c, -s, -c);
-}
-inline HDual sin(HDual x) {
-  const double c = std::cos(x.v), s = std::sin(x.v);
-  return chain(x, s, c, -s);
-}
-
-// Buffers of the templated recursion, sized once.
-template <class S>
-struct NeBuffers {
-  explicit NeBuffers(int n)
-      : q(n), qd(n), qdd(n), tau(n), c(n), s(n), omega(n), alpha(n), ax(n + 1), ay(n + 1) {}
-  std::vector<S> q, qd, qdd, tau, c, s, omega, alpha, ax, ay;
-};
-
-// Planar Newton-Euler, the same recursion as rrb::inverse_dynamics (planar_chain.cpp) written on
-// scalar components so that it runs on Dual.
-template <class S>
-void newton_euler(const PlanarChain& ch, NeBuffers<S>& b) {
-  using std::cos;
-  using std::sin;
-  const int n = ch.dof();
-  S phi{}, omega{}, alpha{};
-  // The base accelerates at -g, which puts gravity into every link's inertial force.
-  b.ax[0] = S{-ch.gravity.x()};
-  b.ay[0] = S{-ch.gravity.y()};
-  for (int i = 0; i < n; ++i) {
-    phi += b.q[i];
-    omega += b.qd[i];
-    alpha += b.qdd[i];
-    b.c[i] = cos(phi);
-    b.s[i] = sin(phi);
-    b.omega[i] = omega;
-    b.alpha[i] = alpha;
-    const double l = ch.links[i].length;
-    const S w2 = omega * omega;
-    // a_{i+1} = a_i + l (alpha perp(u) - omega^2 u), perp(u) = (-sin, cos).
-    b.ax[i + 1] = b.ax[i] + l * (-(alpha * b.s[i]) - w2 * b.c[i]);
-    b.ay[i + 1] = b.ay[i] + l * (alpha * b.c[i] - w2 * b.s[i]);
-  }
-  S fx{}, fy{}, moment{};
-  for (int i = n - 1; i >= 0; --i) {
-    const Link& L = ch.links[i];
-    const S w2 = b.omega[i] * b.omega[i];
-    const S acx = b.ax[i] + L.com * (-(b.alpha[i] * b.s[i]) - w2 * b.c[i]);
-    const S acy = b.ay[i] + L.com * (b.alpha[i] * b.c[i] - w2 * b.s[i]);
-    const S fnx = fx, fny = fy;
-    fx = L.mass * acx + fnx;
-    fy = L.mass * acy + fny;
-    // moment_i = moment_{i+1} + I alpha + (com u) x f + ((l - com) u) x f_next
-    moment = moment + L.inertia * b.alpha[i] + L.com * (b.c[i] * fy - b.s[i] * fx) +
-             (L.length - L.com) * (b.c[i] * fny - b.s[i] * fnx);
-    b.tau[i] = moment;
-  }
-}
-
-// out_j = (J(q)^T lambda)_j, J_{:,j} = perp(tip - p_j) (planar_chain.cpp).
-template <class S>
-void jacobian_transpose_times(const PlanarChain& ch, const std::vector<S>& q, const Vector2d& lambda,
-                              std::vector<S>& px, std::vector<S>& py, std::vector<S>& out) {
-  using std::cos;
-  using std::sin;
-  const int n = ch.dof();
-  S phi{};
-  px[0] = S{};
-  py[0] = S{};
-  for (int i = 0; i < n; ++i) {
-    phi += q[i];
-    px[i + 1] = px[i] + ch.links[i].length * cos(phi);
-    py[i + 1] = py[i] + ch.links[i].length * sin(phi);
-  }
-  for (int j = 0; j < n; ++j)
-    out[j] = lambda.x() * (-(py[n] - py[j])) + lambda.y() * (px[n] - px[j]);
-}
-
-// Buffers of jacobian_transpose_times, sized once.
-template <class S>
-struct JtBuffers {
-  explicit JtBuffers(int n) : q(n), px(n + 1), py(n + 1), out(n) {}
-  std::vector<S> q, px, py, out;
-};
-
-// d (J(q)^T lambda) / d q (n x n) by forward differentiation.
-void jacobian_transpose_derivative(const PlanarChain& ch, const Ref<const VectorXd>& q, const Vector2d& lambda,
-                                   Ref<MatrixXd> d, JtBuffers<Dual>& jb) {
-  const int n = ch.dof();
-  std::vector<Dual>&qq = jb.q, &px = jb.px, &py = jb.py, &out = jb.out;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) qq[i] = {q[i], i == j ? 1.0 : 0.0};
-    jacobian_transpose_times(ch, qq, lambda, px, py, out);
-    for (int i = 0; i < n; ++i) d(i, j) = out[i].d;
-  }
-}
 
 // Grid: segment ends (0, breakpoints inside (0, duration), duration) and the node times.
 std::vector<double> make_grid(const Problem& p, int intervals, std::vector<int>& segment_start) {
@@ -161,55 +37,6 @@ std::vector<double> make_grid(const Problem& p, int intervals, std::vector<int>&
   return t;
 }
 
-void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                                  const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
-                                  Ref<MatrixXd> dqdd, NeBuffers<Dual>& b) {
-  const int n = c.dof();
-  for (int which = 0; which < 3; ++which) {
-    Ref<MatrixXd>& out = which == 0 ? dq : which == 1 ? dqd : dqdd;
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < n; ++i) {
-        b.q[i] = {q[i], which == 0 && i == j ? 1.0 : 0.0};
-        b.qd[i] = {qd[i], which == 1 && i == j ? 1.0 : 0.0};
-        b.qdd[i] = {qdd[i], which == 2 && i == j ? 1.0 : 0.0};
-      }
-      newton_euler(c, b);
-      for (int i = 0; i < n; ++i) out(i, j) = b.tau[i].d;
-    }
-  }
-}
-
-// H (3n x 3n) = the Hessian of w^T tau(z) in z = (q, qd, qdd), by hyper-dual passes over the lower
-// triangle; the (qdd, qdd) and (qd, qdd) blocks are zero (tau = M(q) qdd + h(q, qd)) and skipped.
-void weighted_dynamics_hessian(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                               const Ref<const VectorXd>& qdd, const Ref<const VectorXd>& w, Ref<MatrixXd> H,
-                               NeBuffers<HDual>& b) {
-  const int n = c.dof();
-  auto seed = [&](int k, double& a, double& bb, int p, int r) {
-    a = k == p ? 1.0 : 0.0;
-    bb = k == r ? 1.0 : 0.0;
-  };
-  for (int r = 0; r < 3 * n; ++r)
-    for (int p = r; p < 3 * n; ++p) {
-      if (r >= n && p >= 2 * n) {  // (qd or qdd, qdd): zero
-        H(p, r) = H(r, p) = 0.0;
-        continue;
-      }
-      for (int i = 0; i < n; ++i) {
-        b.q[i] = {q[i]};
-        b.qd[i] = {qd[i]};
-        b.qdd[i] = {qdd[i]};
-        seed(i, b.q[i].a, b.q[i].b, p, r);
-        seed(n + i, b.qd[i].a, b.qd[i].b, p, r);
-        seed(2 * n + i, b.qdd[i].a, b.qdd[i].b, p, r);
-      }
-      newton_euler(c, b);
-      double h = 0.0;
-      for (int i = 0; i < n; ++i) h += w[i] * b.tau[i].ab;
-      H(p, r) = H(r, p) = h;
-    }
-}
-
 }  // namespace
 
 // The buffers of the differentiated recursions, sized once per transcription.
@@ -223,13 +50,6 @@ struct Transcription::AdBuffers {
   MatrixXd H, Hq, D0, D1;
   VectorXd w, mu;
 };
-
-void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                                  const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
-                                  Ref<MatrixXd> dqdd) {
-  NeBuffers<Dual> b(c.dof());
-  inverse_dynamics_derivatives(c, q, qd, qdd, dq, dqd, dqdd, b);
-}
 
 std::vector<int> Transcription::union_of(std::initializer_list<const Stencil*> stencils, int extra) {
   std::vector<int> u;

@@ -48,7 +48,8 @@
 // learn that coupling and stalls (docs/performance-inf-global.md).
 //
 // Derivatives: exact, by forward-mode differentiation (a one-direction dual number) of a templated
-// copy of the planar Newton-Euler recursion and of J(q)^T lambda; the tracking rows use
+// copy of the planar Newton-Euler recursion and of J(q)^T lambda (problems/model/
+// planar_chain_derivatives.hpp); the tracking rows use
 // rrb::jacobian. The Jacobian's structure is declared once. The Hessian of the Lagrangian is left to
 // L-BFGS by default; with exact_hessian it is computed by forward-over-forward differentiation
 // (a two-direction hyper-dual number) of the same recursions, its lower-triangle structure declared
@@ -180,11 +181,5 @@ class Transcription {
   struct AdBuffers;                    // buffers of the differentiated recursions (transcription.cpp)
   std::shared_ptr<AdBuffers> ad_;
 };
-
-// The templated Newton-Euler recursion and J^T lambda, differentiated here; exposed for tests.
-// d tau / d (q, qd, qdd) at one state (n x n each), by forward-mode differentiation.
-void inverse_dynamics_derivatives(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                                  const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
-                                  Ref<MatrixXd> dqdd);
 
 }  // namespace rrb
