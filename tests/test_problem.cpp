@@ -1,4 +1,4 @@
-// Problem files: the documented format loads, the catalogue matches methods.md, and bad input is
+// Problem files: the documented format loads, the catalogue matches docs/methods.md, and bad input is
 // refused with a message naming the file and the field.
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 //
 // A path is made of pieces on which it is smooth; between pieces it may jump in acceleration
 // (the paper's path does at t = T). The rollout never integrates across a breakpoint and evaluates
-// each piece with its own one-sided values, which keeps RK4 at its order (methods.md, Integration).
+// each piece with its own one-sided values, which keeps RK4 at its order (docs/methods.md, Integration).
 #pragma once
 
 #include <Eigen/Core>

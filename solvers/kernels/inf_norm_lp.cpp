@@ -29,6 +29,22 @@ void InfNormLp::set_stage(const StageData& s) {
   }
 }
 
+void InfNormLp::set_stage_scaled(const StageData& s, Ref<MatrixXd> A, Ref<VectorXd> b, Ref<MatrixXd> G,
+                                 Ref<VectorXd> g) const {
+  const int n = n_;
+  A.leftCols(n) = s.J;
+  A.col(n).setZero();
+  b = s.b;
+  for (int i = 0; i < n; ++i) {
+    const double up = chain_->tau_max[i], down = -chain_->tau_min[i];
+    G.row(i).head(n) = s.M.row(i) / up;
+    g[i] = -s.h[i] / up;
+    G.row(n + i).head(n) = -s.M.row(i) / down;
+    g[n + i] = s.h[i] / down;
+  }
+  G.col(n).setConstant(-1.0);
+}
+
 double InfNormLp::peak_of(const StageData& s, const Ref<const VectorXd>& qdd) const {
   tau_.noalias() = s.M * qdd;
   tau_ += s.h;

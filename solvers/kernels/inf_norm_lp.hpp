@@ -20,6 +20,12 @@ class InfNormLp {
   const MatrixXd& C() const { return C_; }
   const VectorXd& lo() const { return lo_; }
   const VectorXd& hi() const { return hi_; }
+  // The same programme with every torque row divided by its limit, as the dense simplex takes it
+  // (lp-inf-local), rows written into A (2 x (n+1)), b, G (2n x (n+1)), g: the task rows A x = b and
+  //   (M_i q_ddot + h_i) / tau_max_i - t <= 0,   -(M_i q_ddot + h_i) / |tau_min_i| - t <= 0.
+  // Divided by the limits, the multipliers of an optimal vertex sum to 1, which makes one absolute
+  // tolerance on their sign relative to t.
+  void set_stage_scaled(const StageData& s, Ref<MatrixXd> A, Ref<VectorXd> b, Ref<MatrixXd> G, Ref<VectorXd> g) const;
   // max_i |tau'_i| for q_ddot at stage s: the smallest feasible t for that q_ddot.
   double peak_of(const StageData& s, const Ref<const VectorXd>& qdd) const;
 

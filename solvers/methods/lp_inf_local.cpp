@@ -35,6 +35,7 @@
 #include <cmath>
 #include <string>
 
+#include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
 #include "solvers/backends/small_lp.hpp"
@@ -90,14 +91,12 @@ class LpInfLocal final : public LocalMethod {
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
     n_ = n;
-    up_ = p.robot.tau_max;
-    down_ = p.robot.tau_min.cwiseAbs();
+    builder_ = InfNormLp(p.robot);
     lq_.resize(n);
     qdd0_.resize(n);
     lp_.resize(n + 1, 2, 2 * n, options_.refactor_every);
     lp_.c.setZero();
     lp_.c[n] = 1.0;
-    lp_.G.col(n).setConstant(-1.0);
     warm_basis_.resize(n - 1);
     have_warm_ = false;
     solves_ = iterations_ = warm_starts_ = cold_starts_ = degenerate_ = dual_continuations_ = dual_pivots_ = 0;
@@ -108,15 +107,8 @@ class LpInfLocal final : public LocalMethod {
     const double rcond = lq_.factorise(s.J);
     if (!(rcond >= options_.min_rcond))  // NaN counts as singular
       return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
-    // The programme at this stage.
-    lp_.A.leftCols(n) = s.J;
-    lp_.b = s.b;
-    for (int i = 0; i < n; ++i) {
-      lp_.G.row(i).head(n) = s.M.row(i) / up_[i];
-      lp_.g[i] = -s.h[i] / up_[i];
-      lp_.G.row(n + i).head(n) = -s.M.row(i) / down_[i];
-      lp_.g[n + i] = s.h[i] / down_[i];
-    }
+    // The programme at this stage, from the one builder of this LP (kernels/inf_norm_lp.hpp).
+    builder_.set_stage_scaled(s, lp_.A, lp_.b, lp_.G, lp_.g);
     ++solves_;
     SmallLpOutcome out = SmallLpOutcome::singular_start;
     if (options_.warm_start && have_warm_) {
@@ -202,7 +194,7 @@ class LpInfLocal final : public LocalMethod {
   Options options_;
   SmallLpSettings settings_;
   int n_ = 0;
-  VectorXd up_, down_;  // tau_max, |tau_min|
+  InfNormLp builder_;
   TaskLQ lq_;
   VectorXd qdd0_;
   SmallLp lp_;
