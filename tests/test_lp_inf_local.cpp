@@ -758,7 +758,9 @@ TEST(LpInfLocal, DualSimplexFromAnInfeasibleWarmBasisReachesTheColdOptimum) {
         // light-joint components nearly free along the optimal face: there the warm answer is
         // checked by its own duality certificate instead.
         EXPECT_LT(rel(tw, tc), n <= 16 ? 1e-12 : 2e-10) << what;
-        if (n <= 16) EXPECT_LT((ew.qdd - ec.qdd).norm(), 1e-9 * (1 + ec.qdd.norm())) << what;
+        if (n <= 16) {
+          EXPECT_LT((ew.qdd - ec.qdd).norm(), 1e-9 * (1 + ec.qdd.norm())) << what;
+        }
         if (const Certificate cert = duality_certificate(p, s, ew.qdd); cert.generic) {
           EXPECT_GE(cert.min_mu, -1e-9) << what;
           EXPECT_LT(rel(tw, cert.dual), 1e-10) << what;

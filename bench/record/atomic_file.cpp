@@ -45,7 +45,10 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     throw std::runtime_error(path + ": not a regular file: refusing to replace it");
   // mkstemp creates a fresh file of a unique name exclusively (O_CREAT | O_EXCL), so a link planted
   // at a predictable temporary name cannot redirect the write.
-  std::string tmp = (folder / ("." + target.filename().string() + ".XXXXXX")).string();
+  std::string name = ".";  // (built in steps: GCC 12 warns falsely on "." + string under -O2)
+  name += target.filename().string();
+  name += ".XXXXXX";
+  std::string tmp = (folder / name).string();
   const int fd = mkstemp(tmp.data());
   if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file beside it: " + errno_text());
   fchmod(fd, 0644);
