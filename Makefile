@@ -51,8 +51,10 @@ sanitize: deps
 	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) $(SANITIZE_EXCLUDE)
 # Ipopt's per-stage LP over the 10 s problem takes over ten minutes instrumented, and the install
 # test builds an uninstrumented project against the instrumented libraries (ASan must come first);
-# the Release run of `make test` covers both.
-SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_long_3r_circles|install\."
+# the Release run of `make test` covers both. The KDL comparison is left out too: Debian's KDL library
+# is built without the sanitizer, and Eigen vectors it allocates are freed by instrumented code with a
+# different aligned-allocation scheme (a false heap-buffer-overflow in Eigen's handmade_aligned_free).
+SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_long_3r_circles|install\.|SpatialVsKdl"
 
 # A bounded libFuzzer run of the loaders (FUZZ_SECONDS, default 60) from the seed corpus; a crash
 # leaves its input in build-fuzz/ and fails the target.
