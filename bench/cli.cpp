@@ -1,25 +1,25 @@
 // rrbench: the command line of the suite. Exit status 0 on success, 2 on bad input (one message
 // naming the file and field), 1 on any other failure, 130 when interrupted.
-#include "problems/io/problem_file.hpp"
 #include "bench/cli.hpp"
+#include "problems/io/problem_file.hpp"
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <set>
-#include <iostream>
-#include <unistd.h>
 
 #include "bench/paper/paper_note.hpp"
 #include "bench/record/atomic_file.hpp"
 #include "bench/record/csv.hpp"
 #include "bench/record/results_io.hpp"
 #include "bench/record/table.hpp"
-#include "bench/run/runner.hpp"
 #include "bench/report/report.hpp"
+#include "bench/run/runner.hpp"
 #include "bench/run/start_optimiser.hpp"
 #include "bench/suite/suite_run.hpp"
 #include "problems/io/generate.hpp"
@@ -40,8 +40,8 @@ int cmd_list() {
     std::string line = "  " + name;
     try {
       const Problem p = load_catalogue_problem(name);
-      line += "  (" + std::to_string(p.robot.dof()) + " joints, " + format_number(p.duration) +
-              " s, dt " + format_number(p.dt) + " s)";
+      line += "  (" + std::to_string(p.robot.dof()) + " joints, " + format_number(p.duration) + " s, dt " +
+              format_number(p.dt) + " s)";
     } catch (const InputError& e) {
       line += "  [invalid: " + std::string(e.what()) + "]";
     }
@@ -52,11 +52,10 @@ int cmd_list() {
   std::cout << "\nMethods:\n";
   for (const auto& m : method_registry().list()) {
     std::cout << "  " << m.name << (m.kind == MethodKind::whole_path ? "  [whole path]" : "")
-              << (m.exact_tracking ? "" : "  [approximate tracking]") << "\n    "
-              << m.summary << "\n";
+              << (m.exact_tracking ? "" : "  [approximate tracking]") << "\n    " << m.summary << "\n";
     for (const auto& o : m.options)
-      std::cout << "    " << o.name << " = " << o.default_value << "  (" << o.type << ", " << o.accepted
-                << ")  " << o.doc << "\n";
+      std::cout << "    " << o.name << " = " << o.default_value << "  (" << o.type << ", " << o.accepted << ")  "
+                << o.doc << "\n";
   }
   return 0;
 }
@@ -80,8 +79,8 @@ int cmd_run(const RunArgs& a) {
   std::vector<nlohmann::json> start_info(problems.size());  // the search's record, per problem
   if (a.optimise_start)
     for (std::size_t i = 0; i < problems.size(); ++i) {
-      std::cerr << "optimising the start of " << problems[i].name << " (" << a.start.objective << ", "
-                << a.start.method << ") ..." << std::flush;
+      std::cerr << "optimising the start of " << problems[i].name << " (" << a.start.objective << ", " << a.start.method
+                << ") ..." << std::flush;
       StartResult sr = optimise_start(problems[i], a.start);
       std::cerr << " " << sr.info["value_given"].get<double>() << " -> " << sr.info["value_chosen"].get<double>()
                 << "\n";
@@ -157,8 +156,8 @@ int cmd_suite(const SuiteArgs& a) {
       if (!in_shard(c, o.shard)) continue;
       std::cout << (done.count(&c) ? "  done  " : "  run   ") << "#" << c.index << "  " << c.key.substr(0, 12) << "  "
                 << suite.problems[c.problem].name << "  " << c.spec.label << "  (repeat " << c.repeat
-                << (c.series ? ", series" : "") << (c.time_limit_s > 0 ? ", limit " + format_number(c.time_limit_s) + " s" : "")
-                << ")\n";
+                << (c.series ? ", series" : "")
+                << (c.time_limit_s > 0 ? ", limit " + format_number(c.time_limit_s) + " s" : "") << ")\n";
     }
     return 0;
   }
@@ -237,11 +236,13 @@ int rrb::rrbench_main(int argc, char** argv) {
   note->add_option("--out", note_out, "Markdown file to write (atomically); stdout when absent");
 
   SuiteArgs sa;
-  auto* suite = app.add_subcommand("suite", "Run a benchmark suite (bench/suites/NAME.json or a file), resuming from --out");
+  auto* suite =
+      app.add_subcommand("suite", "Run a benchmark suite (bench/suites/NAME.json or a file), resuming from --out");
   suite->add_option("suite", sa.suite, "Suite name (rrbench list) or suite file")->required();
   suite->add_option("-j,--jobs", sa.jobs, "Cells at once, each in its own process (timings then not comparable)")
       ->check(CLI::Range(1, 256));
-  suite->add_option("--out", sa.out, "Results JSON, rewritten atomically after every cell; cells already in it are not run again");
+  suite->add_option("--out", sa.out,
+                    "Results JSON, rewritten atomically after every cell; cells already in it are not run again");
   suite->add_flag("--rerun", sa.rerun, "Run cells again even when --out has them");
   suite->add_flag("--retry-failed", sa.retry_failed, "Run again the cells --out has with a status other than ok");
   suite->add_option("--shard", sa.shard, "Run slice I of N (cells whose index mod N is I-1), e.g. for a Slurm array");
@@ -249,7 +250,8 @@ int rrb::rrbench_main(int argc, char** argv) {
 
   std::vector<std::string> merge_in;
   std::string merge_out;
-  auto* merge = app.add_subcommand("merge", "Join results files (shards of a suite) into one; refuses mixed program versions");
+  auto* merge =
+      app.add_subcommand("merge", "Join results files (shards of a suite) into one; refuses mixed program versions");
   merge->add_option("files", merge_in, "Results files")->required();
   merge->add_option("-o,--out", merge_out, "Merged results file (written atomically)")->required();
 
@@ -260,22 +262,27 @@ int rrb::rrbench_main(int argc, char** argv) {
   exp->add_option("results", export_in, "Results file")->required();
   exp->add_option("--csv", export_csv, "CSV file to write (atomically)")->required();
 
-  auto* report = app.add_subcommand("report", "Write DIR/index.md with tables and gnuplot plots (SVG and PNG) of results");
+  auto* report =
+      app.add_subcommand("report", "Write DIR/index.md with tables and gnuplot plots (SVG and PNG) of results");
   report->add_option("results", report_in, "Results files (joined as by merge)")->required();
   report->add_option("--out", report_out, "Report folder (created if missing)")->required();
 
   int gen_n = 0;
   std::string gen_out;
   auto* gen = app.add_subcommand("gen", "Generate a problem file");
-  auto* gen_chain = gen->add_subcommand("chain", "An n-link planar chain with gravity, a reachable path and a consistent start");
+  auto* gen_chain =
+      gen->add_subcommand("chain", "An n-link planar chain with gravity, a reachable path and a consistent start");
   gen->require_subcommand(1);
-  gen_chain->add_option("--n", gen_n, "Number of links")->required()->check(CLI::Range(kGeneratedChainMinLinks, kGeneratedChainMaxLinks));
+  gen_chain->add_option("--n", gen_n, "Number of links")
+      ->required()
+      ->check(CLI::Range(kGeneratedChainMinLinks, kGeneratedChainMaxLinks));
   gen_chain->add_option("--out", gen_out, "Problem file to write (atomically); stdout when absent");
 
   try {
     app.parse(argc, argv);
     if (!std::isfinite(ra.time_limit))
-      throw CLI::ValidationError("--time-limit", "expected a finite number of seconds, found " + std::to_string(ra.time_limit));
+      throw CLI::ValidationError("--time-limit",
+                                 "expected a finite number of seconds, found " + std::to_string(ra.time_limit));
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -327,16 +334,20 @@ int rrb::rrbench_main(int argc, char** argv) {
       if (!gen_out.empty()) check_output_folder("--out", gen_out);
       const OutputLock lock("--out", gen_out);
       const std::string text = generate_chain_json(gen_n).dump(2) + "\n";
-      if (gen_out.empty()) std::cout << text;
-      else write_file_atomically(gen_out, text);
+      if (gen_out.empty())
+        std::cout << text;
+      else
+        write_file_atomically(gen_out, text);
       return 0;
     }
     if (note->parsed()) {
       if (!note_out.empty()) check_output_folder("--out", note_out);
       const OutputLock lock("--out", note_out);
       const std::string text = paper_note();
-      if (note_out.empty()) std::cout << text;
-      else write_file_atomically(note_out, text);
+      if (note_out.empty())
+        std::cout << text;
+      else
+        write_file_atomically(note_out, text);
       return 0;
     }
   } catch (const InputError& e) {

@@ -4,9 +4,7 @@
 
 namespace rrb {
 
-double load_mean(const Eigen::Ref<const Eigen::VectorXd>& tau_norm) {
-  return tau_norm.cwiseAbs().mean();
-}
+double load_mean(const Eigen::Ref<const Eigen::VectorXd>& tau_norm) { return tau_norm.cwiseAbs().mean(); }
 
 double load_deviation(const Eigen::Ref<const Eigen::VectorXd>& tau_norm) {
   // beta is scale-invariant: scaling by the largest magnitude first keeps huge torques from

@@ -14,8 +14,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -49,14 +49,14 @@ class LocalMethod {
 // A whole-path result: the state, acceleration and torque at given times (typically the
 // transcription's nodes), which the runner measures exactly as it measures a rollout.
 struct Trajectory {
-  std::vector<double> t;            // s, increasing, from 0 to the problem's duration
-  MatrixXd q, qd, qdd, tau;         // n x t.size()
+  std::vector<double> t;     // s, increasing, from 0 to the problem's duration
+  MatrixXd q, qd, qdd, tau;  // n x t.size()
 };
 
 struct PathResult {
   Status status = Status::ok;
   std::string message;
-  Trajectory trajectory;            // may be empty when the method failed
+  Trajectory trajectory;  // may be empty when the method failed
   EventLog events;
   nlohmann::json counters = nlohmann::json::object();  // e.g. iterations, constraint violation
 };
@@ -93,7 +93,7 @@ struct MethodInfo {
 
 // A method made from options: the instance and every option value, defaults included.
 struct MadeMethod {
-  std::unique_ptr<LocalMethod> method;     // set for a local method
+  std::unique_ptr<LocalMethod> method;      // set for a local method
   std::unique_ptr<PathMethod> path_method;  // set for a whole-path method
   nlohmann::json options;
 };
@@ -146,16 +146,18 @@ struct MethodRegistration {
     if constexpr (requires { M::kExactTracking; }) exact = M::kExactTracking;
     MethodFamily family = MethodFamily::other;
     if constexpr (requires { M::kFamily; }) family = M::kFamily;
-    method_registry().add({name, summary, whole_path ? MethodKind::whole_path : MethodKind::local, family, exact,
-                           binder.docs()},
-                          [](const OptionText& text) {
-                            const O o = binder.parse(text);
-                            MadeMethod made;
-                            if constexpr (whole_path) made.path_method = std::make_unique<M>(o);
-                            else made.method = std::make_unique<M>(o);
-                            made.options = binder.to_json(o);
-                            return made;
-                          });
+    method_registry().add(
+        {name, summary, whole_path ? MethodKind::whole_path : MethodKind::local, family, exact, binder.docs()},
+        [](const OptionText& text) {
+          const O o = binder.parse(text);
+          MadeMethod made;
+          if constexpr (whole_path)
+            made.path_method = std::make_unique<M>(o);
+          else
+            made.method = std::make_unique<M>(o);
+          made.options = binder.to_json(o);
+          return made;
+        });
   }
 };
 

@@ -85,7 +85,8 @@ template <class O>
 class OptionBinder {
  public:
   void real(const char* name, double O::*field, const char* doc, Range range = Range::any()) {
-    add(name, "real", range.describe(), doc,
+    add(
+        name, "real", range.describe(), doc,
         [field, range, n = std::string(name)](O& o, const std::string& text) {
           const double v = detail::parse_real_text(n, text, range.describe());
           if (!range.contains(v)) throw OptionError(n, "a number " + range.describe(), text);
@@ -95,7 +96,8 @@ class OptionBinder {
   }
   void integer(const char* name, int O::*field, const char* doc, int lo, int hi) {
     const std::string accepted = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    add(name, "integer", accepted, doc,
+    add(
+        name, "integer", accepted, doc,
         [field, lo, hi, accepted, n = std::string(name)](O& o, const std::string& text) {
           const long long v = detail::parse_integer_text(n, text, accepted);
           if (v < lo || v > hi) throw OptionError(n, "an integer in " + accepted, text);
@@ -104,33 +106,38 @@ class OptionBinder {
         [field](const O& o) { return nlohmann::json(o.*field); });
   }
   void boolean(const char* name, bool O::*field, const char* doc) {
-    add(name, "bool", "true or false", doc,
+    add(
+        name, "bool", "true or false", doc,
         [field, n = std::string(name)](O& o, const std::string& text) {
-          if (text == "true" || text == "1") o.*field = true;
-          else if (text == "false" || text == "0") o.*field = false;
-          else throw OptionError(n, "true or false", text);
+          if (text == "true" || text == "1")
+            o.*field = true;
+          else if (text == "false" || text == "0")
+            o.*field = false;
+          else
+            throw OptionError(n, "true or false", text);
         },
         [field](const O& o) { return nlohmann::json(o.*field); });
   }
   // An enum field named by a table {{"name", E::value}, ...}: the text is matched once, at parse
   // time (an unknown name lists the valid ones), and the JSON record is the value's name.
   template <class E>
-    requires std::is_enum_v<E>
+  requires std::is_enum_v<E>
   void choice(const char* name, E O::*field, const char* doc, ChoiceTable<E> table) {
     std::string accepted;
     for (const auto& [text, value] : table) accepted += (accepted.empty() ? "" : " | ") + text;
-    add(name, "choice", accepted, doc,
+    add(
+        name, "choice", accepted, doc,
         [field, table, accepted, n = std::string(name)](O& o, const std::string& text) {
           o.*field = parse_choice(table, text, n, accepted);
         },
         [field, table](const O& o) { return nlohmann::json(choice_name(table, o.*field)); });
   }
   // A string field with a fixed set of values (for a value that is itself a name, e.g. a method's).
-  void choice(const char* name, std::string O::*field, const char* doc,
-              std::vector<std::string> choices) {
+  void choice(const char* name, std::string O::*field, const char* doc, std::vector<std::string> choices) {
     std::string accepted;
     for (const auto& c : choices) accepted += (accepted.empty() ? "" : " | ") + c;
-    add(name, "choice", accepted, doc,
+    add(
+        name, "choice", accepted, doc,
         [field, choices, accepted, n = std::string(name)](O& o, const std::string& text) {
           for (const auto& c : choices)
             if (c == text) {

@@ -7,10 +7,14 @@ namespace rrb {
 
 std::string_view to_string(MethodFamily f) {
   switch (f) {
-    case MethodFamily::paper: return "paper";
-    case MethodFamily::hollerbach_suh: return "hollerbach-suh";
-    case MethodFamily::optimisation: return "optimisation";
-    case MethodFamily::other: return "other";
+    case MethodFamily::paper:
+      return "paper";
+    case MethodFamily::hollerbach_suh:
+      return "hollerbach-suh";
+    case MethodFamily::optimisation:
+      return "optimisation";
+    case MethodFamily::other:
+      return "other";
   }
   return "other";
 }

@@ -5,8 +5,8 @@ namespace rrb {
 StageData::StageData(const PlanarChain& chain)
     : q(chain.dof()), qd(chain.dof()), J(2, chain.dof()), M(chain.dof(), chain.dof()), h(chain.dof()) {}
 
-void evaluate_stage(const Problem& p, double t, int piece, const Ref<const VectorXd>& q,
-                    const Ref<const VectorXd>& qd, ChainWorkspace& ws, StageData& s) {
+void evaluate_stage(const Problem& p, double t, int piece, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                    ChainWorkspace& ws, StageData& s) {
   s.t = t;
   s.piece = piece;
   s.q = q;

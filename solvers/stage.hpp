@@ -3,8 +3,8 @@
 // model is evaluated once however many methods' pieces use it.
 #pragma once
 
-#include "problems/path/path.hpp"
 #include "problems/model/planar_chain.hpp"
+#include "problems/path/path.hpp"
 #include "problems/problem.hpp"
 
 namespace rrb {
@@ -25,7 +25,7 @@ struct StageData {
 };
 
 // Fills s for (t, piece, q, qd). Allocation-free once s and ws are sized for the chain.
-void evaluate_stage(const Problem& p, double t, int piece, const Ref<const VectorXd>& q,
-                    const Ref<const VectorXd>& qd, ChainWorkspace& ws, StageData& s);
+void evaluate_stage(const Problem& p, double t, int piece, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                    ChainWorkspace& ws, StageData& s);
 
 }  // namespace rrb

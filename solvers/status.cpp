@@ -6,13 +6,20 @@ namespace rrb {
 
 std::string_view to_string(Status s) {
   switch (s) {
-    case Status::ok: return "ok";
-    case Status::not_converged: return "not_converged";
-    case Status::singular: return "singular";
-    case Status::infeasible: return "infeasible";
-    case Status::solver_error: return "solver_error";
-    case Status::time_limit: return "time_limit";
-    case Status::crash: return "crash";
+    case Status::ok:
+      return "ok";
+    case Status::not_converged:
+      return "not_converged";
+    case Status::singular:
+      return "singular";
+    case Status::infeasible:
+      return "infeasible";
+    case Status::solver_error:
+      return "solver_error";
+    case Status::time_limit:
+      return "time_limit";
+    case Status::crash:
+      return "crash";
   }
   return "unknown";
 }
@@ -33,6 +40,5 @@ std::string status_names() {
   for (Status s : kAll) r += (r.empty() ? "" : ", ") + std::string(to_string(s));
   return r;
 }
-
 
 }  // namespace rrb

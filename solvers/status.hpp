@@ -26,7 +26,6 @@ std::optional<Status> status_from_string(std::string_view name);
 // Every status name, for messages ("ok, not_converged, ...").
 std::string status_names();
 
-
 struct StepResult {
   Status status = Status::ok;
   std::string message;  // empty when ok

@@ -34,9 +34,12 @@ inline KDL::Joint to_kdl(const urdf::Joint& j) {
   const KDL::Vector axis(j.axis.x, j.axis.y, j.axis.z);
   switch (j.type) {
     case urdf::Joint::REVOLUTE:
-    case urdf::Joint::CONTINUOUS: return KDL::Joint(j.name, f.p, f.M * axis, KDL::Joint::RotAxis);
-    case urdf::Joint::PRISMATIC: return KDL::Joint(j.name, f.p, f.M * axis, KDL::Joint::TransAxis);
-    default: return KDL::Joint(j.name, KDL::Joint::Fixed);
+    case urdf::Joint::CONTINUOUS:
+      return KDL::Joint(j.name, f.p, f.M * axis, KDL::Joint::RotAxis);
+    case urdf::Joint::PRISMATIC:
+      return KDL::Joint(j.name, f.p, f.M * axis, KDL::Joint::TransAxis);
+    default:
+      return KDL::Joint(j.name, KDL::Joint::Fixed);
   }
 }
 
@@ -45,13 +48,12 @@ inline KDL::Chain kdl_chain(const std::string& xml, const std::string& base, con
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) throw std::runtime_error("urdfdom could not parse the model");
   std::vector<urdf::LinkConstSharedPtr> links;  // tip to base, excluding the base
-  for (urdf::LinkConstSharedPtr l = model->getLink(tip); l && l->name != base; l = l->getParent())
-    links.push_back(l);
+  for (urdf::LinkConstSharedPtr l = model->getLink(tip); l && l->name != base; l = l->getParent()) links.push_back(l);
   KDL::Chain chain;
   for (auto it = links.rbegin(); it != links.rend(); ++it) {
     const urdf::Link& l = **it;
-    chain.addSegment(KDL::Segment(l.name, to_kdl(*l.parent_joint), to_kdl(l.parent_joint->parent_to_joint_origin_transform),
-                                  to_kdl(l.inertial)));
+    chain.addSegment(KDL::Segment(l.name, to_kdl(*l.parent_joint),
+                                  to_kdl(l.parent_joint->parent_to_joint_origin_transform), to_kdl(l.inertial)));
   }
   chain.addSegment(KDL::Segment("tip_point", KDL::Joint(KDL::Joint::Fixed),
                                 KDL::Frame(KDL::Vector(tip_offset.x(), tip_offset.y(), tip_offset.z()))));

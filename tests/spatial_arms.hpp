@@ -17,10 +17,9 @@ struct Arm {
 };
 
 // Gravity along -z; the tip point is the flange origin.
-inline const Arm kPanda{"panda", std::string(RRB_SOURCE_DIR) + "/problems/robots/panda.urdf",
-                        "panda_link0", "panda_link8"};
-inline const Arm kIiwa{"iiwa14", std::string(RRB_SOURCE_DIR) + "/problems/robots/iiwa14.urdf",
-                       "base", "iiwa_link_ee"};
+inline const Arm kPanda{"panda", std::string(RRB_SOURCE_DIR) + "/problems/robots/panda.urdf", "panda_link0",
+                        "panda_link8"};
+inline const Arm kIiwa{"iiwa14", std::string(RRB_SOURCE_DIR) + "/problems/robots/iiwa14.urdf", "base", "iiwa_link_ee"};
 inline const Eigen::Vector3d kGravity(0.0, 0.0, -9.81);
 
 inline SpatialChain load_arm(const Arm& a, const Eigen::Vector3d& tip_offset = Eigen::Vector3d::Zero(),

@@ -28,9 +28,9 @@
 #include <Eigen/QR>
 #include <random>
 
-#include "problems/io/problem_file.hpp"
 #include "bench/run/rollout.hpp"
 #include "problems/io/generate.hpp"
+#include "problems/io/problem_file.hpp"
 #include "problems/load_measures.hpp"
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
@@ -221,8 +221,21 @@ std::vector<std::string> tested_methods() {
 class Stepper {
  public:
   Stepper(const Problem& p, LocalMethod& m)
-      : p_(p), m_(m), nodes_(rollout_nodes(p)), ws_(p.robot), s_(p.robot), q_(p.q0), qd_(p.qd0),
-        a1_(n()), a2_(n()), a3_(n()), a4_(n()), tau_(n()), tau_stage_(n()), qs_(n()), qds_(n()) {}
+      : p_(p),
+        m_(m),
+        nodes_(rollout_nodes(p)),
+        ws_(p.robot),
+        s_(p.robot),
+        q_(p.q0),
+        qd_(p.qd0),
+        a1_(n()),
+        a2_(n()),
+        a3_(n()),
+        a4_(n()),
+        tau_(n()),
+        tau_stage_(n()),
+        qs_(n()),
+        qds_(n()) {}
 
   // Moves to node k with state (q, qd).
   void set_state(int k, const VectorXd& q, const VectorXd& qd) {
@@ -494,10 +507,9 @@ TEST_P(RolloutAllocations, DoNotGrowWithTheNumberOfSteps) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Series, RolloutAllocations, ::testing::Bool(),
-                         [](const ::testing::TestParamInfo<bool>& i) {
-                           return std::string(i.param ? "with_series" : "summary_only");
-                         });
+INSTANTIATE_TEST_SUITE_P(Series, RolloutAllocations, ::testing::Bool(), [](const ::testing::TestParamInfo<bool>& i) {
+  return std::string(i.param ? "with_series" : "summary_only");
+});
 
 }  // namespace
 }  // namespace rrb

@@ -4,8 +4,8 @@
 // leaves no results file.
 #include <gtest/gtest.h>
 
-#include "run_rrbench.hpp"
 #include <sys/wait.h>
+#include "run_rrbench.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -49,11 +49,18 @@ TEST(BadInput, EveryProblemFileInTheCorpusIsRefusedWithItsField) {
 TEST(BadInput, MalformedMethodOptionsAreRefused) {
   const fs::path out = fs::temp_directory_path() / "rrb_bad_option_results.json";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"tma:k=1", "option k"},          {"tma:k=0", "option k"},          {"tma:r=0", "option r"},
-      {"tma:r=-0.1", "option r"},       {"weighted-pinv:w=0", "option w"}, {"weighted-pinv:w=-2", "option w"},
-      {"tma:kk=0.5", "option kk"},      {"tma:pairs=random", "option pairs"},
-      {"tma:max_iterations=0", "option max_iterations"}, {"hs-pinv:min_rcond=abc", "option min_rcond"},
-      {"no-such-method", "no-such-method"}, {"tma:r", "tma:r"},
+      {"tma:k=1", "option k"},
+      {"tma:k=0", "option k"},
+      {"tma:r=0", "option r"},
+      {"tma:r=-0.1", "option r"},
+      {"weighted-pinv:w=0", "option w"},
+      {"weighted-pinv:w=-2", "option w"},
+      {"tma:kk=0.5", "option kk"},
+      {"tma:pairs=random", "option pairs"},
+      {"tma:max_iterations=0", "option max_iterations"},
+      {"hs-pinv:min_rcond=abc", "option min_rcond"},
+      {"no-such-method", "no-such-method"},
+      {"tma:r", "tma:r"},
   };
   for (const auto& [spec, names] : cases) {
     fs::remove(out);
@@ -120,8 +127,10 @@ TEST(BadInput, MalformedSuiteArgumentsAreRefused) {
            {"gen chain --n 5 --out /no/such/folder/c.json", "no folder /no/such/folder"},
            {"paper-note --out /no/such/folder/n.md", "no folder /no/such/folder"},
            // Not regular files: read with a bound, never replaced.
-           {"run -m hs-pinv --problem-file /dev/zero", "/dev/zero: (document): expected a regular file, found a special"},
-           {"run -m hs-pinv --out /dev/null", "--out /dev/null: expected a regular file or a new name, found a special"},
+           {"run -m hs-pinv --problem-file /dev/zero",
+            "/dev/zero: (document): expected a regular file, found a special"},
+           {"run -m hs-pinv --out /dev/null",
+            "--out /dev/null: expected a regular file or a new name, found a special"},
            {"run -m hs-pinv --out /tmp", "--out /tmp: expected a regular file or a new name, found a folder"},
            {"suite paper --out /dev/null", "--out /dev/null: expected a regular file or a new name"}}) {
     const Output o = rrbench(args);
@@ -135,9 +144,9 @@ void run_case(const fs::path& f, const std::string& text, const std::string& say
   const fs::path dir = f.parent_path();
   {
     std::ofstream(f) << text;
-    for (const std::string& args : {"merge " + f.string() + " -o " + (dir / "m.json").string(),
-                                    "report " + f.string() + " --out " + (dir / "rep").string(),
-                                    "suite paper --out " + f.string()}) {
+    for (const std::string& args :
+         {"merge " + f.string() + " -o " + (dir / "m.json").string(),
+          "report " + f.string() + " --out " + (dir / "rep").string(), "suite paper --out " + f.string()}) {
       const Output o = rrbench(args);
       EXPECT_EQ(o.status, 2) << args << ": " << o.text;
       EXPECT_NE(o.text.find(f.string() + ": " + says), std::string::npos) << args << ": " << o.text;
@@ -150,7 +159,6 @@ void run_case(const fs::path& f, const std::string& text, const std::string& say
   }
 }
 
-
 // Malformed results files given to merge, report or a resuming suite: exit 2 naming the file and
 // the run's field, and the file is left as it was.
 TEST(BadInput, MalformedResultsFilesAreRefused) {
@@ -159,8 +167,11 @@ TEST(BadInput, MalformedResultsFilesAreRefused) {
   fs::create_directories(dir);
   // A run that measured nothing (a crashed cell) needs no summary; schema 1 calls the method "solver".
   const std::string key(64, 'a');
-  const nlohmann::json good = {{"problem", "paper-3r"}, {"solver", "hs-pinv"}, {"status", "crash"},
-                               {"program_version", "0.1.0+x"}, {"cell", {{"key", key}, {"index", 0}}}};
+  const nlohmann::json good = {{"problem", "paper-3r"},
+                               {"solver", "hs-pinv"},
+                               {"status", "crash"},
+                               {"program_version", "0.1.0+x"},
+                               {"cell", {{"key", key}, {"index", 0}}}};
   std::vector<std::pair<nlohmann::json, std::string>> cases;
   cases.push_back({nlohmann::json::array({3}), "/runs/0: expected a run object"});
   for (const char* k : {"problem", "solver", "status"}) {

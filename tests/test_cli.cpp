@@ -2,21 +2,21 @@
 // input, and no results file created or changed by a failed run.
 #include <gtest/gtest.h>
 
-#include "run_rrbench.hpp"
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "run_rrbench.hpp"
 
 #include <chrono>
 #include <thread>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
-#include <algorithm>
 
 namespace {
 
@@ -63,8 +63,8 @@ TEST_F(Cli, RunWritesTheResultsSchema) {
   for (const char* k : {"eigen", "ipopt", "nlopt"}) EXPECT_TRUE(j["provenance"]["libraries"].contains(k)) << k;
   ASSERT_EQ(j["runs"].size(), 1u);
   const auto& r = j["runs"][0];
-  for (const char* k : {"problem", "problem_sha256", "method", "options", "status", "message", "summary", "events",
-                        "series_id"})
+  for (const char* k :
+       {"problem", "problem_sha256", "method", "options", "status", "message", "summary", "events", "series_id"})
     EXPECT_TRUE(r.contains(k)) << k;
   EXPECT_FALSE(r.contains("series")) << "series go beside the results file, not into it";
   EXPECT_EQ(r["options"]["min_rcond"], 1e-3);  // defaults recorded
@@ -122,7 +122,7 @@ TEST_F(Cli, ExportWritesOneFlatRowPerRun) {
     EXPECT_EQ(row[col("method")], j["runs"][i]["method"].get<std::string>());
     EXPECT_EQ(std::stod(row[col("tau_norm_peak")]), j["runs"][i]["summary"]["tau_norm_peak"].get<double>());
   }
-  EXPECT_EQ(rows[1][col("option.r")], "");     // hs-pinv has no r
+  EXPECT_EQ(rows[1][col("option.r")], "");  // hs-pinv has no r
   EXPECT_EQ(std::stod(rows[2][col("option.r")]), 0.3);
 }
 
@@ -154,8 +154,8 @@ TEST_F(Cli, BadProblemFileLeavesExistingResultsUntouched) {
 TEST_F(Cli, ListShowsProblemsMethodsAndDefaults) {
   const Output o = rrbench("list");
   ASSERT_EQ(o.status, 0) << o.text;
-  for (const char* s : {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity", "hs-pinv",
-                        "min_rcond = 0.001"})
+  for (const char* s :
+       {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity", "hs-pinv", "min_rcond = 0.001"})
     EXPECT_NE(o.text.find(s), std::string::npos) << s;
 }
 
@@ -163,8 +163,8 @@ TEST_F(Cli, ListShowsProblemsMethodsAndDefaults) {
 nlohmann::json without_timings(nlohmann::json j) {
   j["provenance"].erase("date");
   for (auto& r : j["runs"]) {
-    for (const char* k : {"time_per_step_us", "runner_overhead_per_step_us", "setup_s", "time_total_s",
-                          "time_per_path_s"})
+    for (const char* k :
+         {"time_per_step_us", "runner_overhead_per_step_us", "setup_s", "time_total_s", "time_per_path_s"})
       r["summary"].erase(k);
   }
   return j;
@@ -190,7 +190,8 @@ TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
   // hs-pinv on the long problem takes ~20 ms; the second run is long enough to interrupt.
   const std::string cmd = std::string(RRB_RRBENCH) +
                           " run -p long-3r-circles -s hs-pinv -s hs-pinv:min_rcond=0.002 -s tma -s tma -s tma -s tma "
-                          "--series --out " + out.string();
+                          "--series --out " +
+                          out.string();
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {

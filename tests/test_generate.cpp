@@ -7,9 +7,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "problems/io/problem_file.hpp"
 #include "bench/run/rollout.hpp"
 #include "problems/io/generate.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "random_states.hpp"
 #include "problems/io/problem_file.hpp"
+#include "random_states.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
@@ -185,8 +185,8 @@ TEST(HsMinTorque, IsOptimalOnADenseScanOfTheNullSpaceFor3R) {
       worst_distance = std::max(worst_distance, (e.qdd - scan_qdd).norm());
       least_gain = std::min(least_gain, (coarse_best_cost - cm) / cm);
     }
-    std::cout << c.label << ": worst |qdd - scan best| = " << format_number(worst_distance)
-              << " (allowed up to " << format_number(worst_tol)
+    std::cout << c.label << ": worst |qdd - scan best| = " << format_number(worst_distance) << " (allowed up to "
+              << format_number(worst_tol)
               << "), least (coarse-grid best - method) / method cost = " << format_number(least_gain) << "\n";
   }
 }

@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "problems/io/problem_file.hpp"
+#include "bench/record/results_io.hpp"
 #include "bench/run/rollout.hpp"
 #include "bench/run/runner.hpp"
-#include "bench/record/results_io.hpp"
-#include "solvers/method.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/kernels/transcription.hpp"
+#include "solvers/method.hpp"
 
 namespace rrb {
 namespace {
@@ -57,8 +57,8 @@ MatrixXd guess_positions(const Problem& p, const Transcription& tr) {
 }
 
 struct FdCheck {
-  double max_rel_error = 0.0;  // over declared entries: |fd - exact| / max(1, |exact|)
-  double max_outside = 0.0;    // largest |fd| at an entry the structure does not declare
+  double max_rel_error = 0.0;   // over declared entries: |fd - exact| / max(1, |exact|)
+  double max_outside = 0.0;     // largest |fd| at an entry the structure does not declare
   double max_grad_error = 0.0;  // objective gradient, same measure
 };
 
@@ -255,8 +255,8 @@ TEST(InfGlobalPaper, PeakIsNotAboveAnyLocalExactMethod) {
     EXPECT_TRUE(g.at("counters").contains(k)) << k;
   // The objective s is the peak the runner measures (and bounds the breakpoint's left side too).
   EXPECT_NEAR(g.at("counters").at("objective").get<double>(), global, 1e-6);
-  std::cout << "ipopt-inf-global (N = 100): peak " << global << ", "
-            << g.at("counters").at("ipopt_iterations") << " iterations\n";
+  std::cout << "ipopt-inf-global (N = 100): peak " << global << ", " << g.at("counters").at("ipopt_iterations")
+            << " iterations\n";
   RecordProperty("peak_global_N100", std::to_string(global));
 
   std::vector<std::string> locals = {"hs-pinv", "hs-inertia-pinv", "hs-min-torque", "hs-min-torque-range", "tma"};
@@ -295,8 +295,7 @@ TEST(InfGlobalPaper, ExactHessianReachesTheSameOptimum) {
   ASSERT_EQ(a.at("status"), "ok") << a.at("message");
   ASSERT_EQ(b.at("status"), "ok") << b.at("message");
   std::cout << "N = 100: L-BFGS peak " << peak_of(a) << " in " << a.at("counters").at("ipopt_iterations")
-            << " iterations, exact Hessian " << peak_of(b) << " in " << b.at("counters").at("ipopt_iterations")
-            << "\n";
+            << " iterations, exact Hessian " << peak_of(b) << " in " << b.at("counters").at("ipopt_iterations") << "\n";
   EXPECT_NEAR(peak_of(b), peak_of(a), 1e-6);
   EXPECT_LT(b.at("summary").at("path_error_max").get<double>(), 1e-8);
 }
@@ -348,8 +347,8 @@ TEST(InfGlobalAnalytic, TwoLinkArmOnACircleAtConstantRate) {
   p.robot.tau_min = -p.robot.tau_max;
   const double r = 1.2, theta0 = 0.3, duration = 1.0, revolutions = 0.25;
   const double omega = 2 * std::numbers::pi * revolutions / duration;
-  p.path = std::make_shared<CirclePath>(Eigen::Vector2d::Zero(), r, theta0, revolutions, 0.0, duration,
-                                        TimeLaw::constant);
+  p.path =
+      std::make_shared<CirclePath>(Eigen::Vector2d::Zero(), r, theta0, revolutions, 0.0, duration, TimeLaw::constant);
   const double l1 = 1.0, l2 = 0.8;
   const double q2 = std::acos((r * r - l1 * l1 - l2 * l2) / (2 * l1 * l2));
   p.q0 = Eigen::Vector2d(theta0 - std::atan2(l2 * std::sin(q2), l1 + l2 * std::cos(q2)), q2);
@@ -363,10 +362,10 @@ TEST(InfGlobalAnalytic, TwoLinkArmOnACircleAtConstantRate) {
   ASSERT_LT((end_effector(p.robot, p.q0, ws) - p.path->eval(0.0).x).norm(), 1e-12);
   // Through the runner, N = 20, initialised from hs-min-torque-range's rollout (J is square here,
   // so every exact local method gives the same trajectory).
-  const nlohmann::json res = run_to_json(
-      execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "20"}}},
-                  RolloutOptions{.record_series = true}),
-      /*inline_series=*/true);
+  const nlohmann::json res =
+      run_to_json(execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "20"}}},
+                              RolloutOptions{.record_series = true}),
+                  /*inline_series=*/true);
   ASSERT_EQ(res.at("status"), "ok") << res.at("message");
   std::cout << std::setprecision(12) << "2R circle: peak " << peak_of(res) << ", analytic " << expected << "\n"
             << std::setprecision(6);
@@ -428,17 +427,17 @@ TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
 
   // Through the runner with the default init. (Measured: hs-min-torque-range's self-motion falls
   // under gravity and diverges, whiplash, so the method falls back to hs-pinv, which holds still.)
-  const nlohmann::json r = run_to_json(
-      execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "40"}}},
-                  RolloutOptions{.record_series = true}),
-      /*inline_series=*/true);
+  const nlohmann::json r =
+      run_to_json(execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "40"}}},
+                              RolloutOptions{.record_series = true}),
+                  /*inline_series=*/true);
   ASSERT_EQ(r.at("status"), "ok") << r.at("message");
   if (r.at("counters").at("init") != "hs-min-torque-range") {
     ASSERT_EQ(r.at("events").size(), 1u);
     EXPECT_EQ(r.at("events").at(0).at("type"), "init_fallback");
   }
-  std::cout << std::setprecision(12) << "3R holding still (runner, init " << r.at("counters").at("init")
-            << "): peak " << peak_of(r) << "\n"
+  std::cout << std::setprecision(12) << "3R holding still (runner, init " << r.at("counters").at("init") << "): peak "
+            << peak_of(r) << "\n"
             << std::setprecision(6);
   EXPECT_NEAR(peak_of(r), 1.0, 1e-6);
 

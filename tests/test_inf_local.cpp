@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "random_states.hpp"
 #include "problems/io/problem_file.hpp"
-#include "solvers/method.hpp"
+#include "random_states.hpp"
 #include "solvers/backends/nlopt_adapter.hpp"
+#include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
 namespace rrb {
@@ -66,7 +66,8 @@ double null_space_reference(const Problem& p, const StageData& s) {
   double S = INFINITY;
   for (int i = 0; i < 3; ++i)
     if (std::abs(c[i]) > 0)
-      S = std::min(S, (f0 * std::max(p.robot.tau_max[i], std::abs(p.robot.tau_min[i])) + std::abs(a[i])) / std::abs(c[i]));
+      S = std::min(S,
+                   (f0 * std::max(p.robot.tau_max[i], std::abs(p.robot.tau_min[i])) + std::abs(a[i])) / std::abs(c[i]));
   EXPECT_TRUE(std::isfinite(S));
   const int points = 20001;
   const double h = 2 * S / (points - 1);
@@ -177,8 +178,7 @@ TEST(InfLocal, IpoptAndNloptAgreeOnTheOptimalPeak) {
       EXPECT_LT(std::abs(r.t_ipopt - r.t_nlopt), 1e-6) << what << ": ipopt " << r.t_ipopt << ", nlopt " << r.t_nlopt;
       worst = std::max(worst, std::abs(r.t_ipopt - r.t_nlopt));
     }
-    std::cout << name << ": worst |t_ipopt - t_nlopt| = " << format_number(worst) << " over " << kStates
-              << " states\n";
+    std::cout << name << ": worst |t_ipopt - t_nlopt| = " << format_number(worst) << " over " << kStates << " states\n";
     RecordProperty(std::string(name) + "_worst_ipopt_nlopt", format_number(worst));
   }
 }

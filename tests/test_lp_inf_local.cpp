@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "bench/run/rollout.hpp"
-#include "random_states.hpp"
 #include "problems/io/generate.hpp"
 #include "problems/io/problem_file.hpp"
-#include "solvers/method.hpp"
+#include "random_states.hpp"
 #include "solvers/backends/small_lp.hpp"
+#include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
 // Heap allocations are counted by interposing glibc's malloc family (Eigen allocates through
@@ -203,8 +203,8 @@ TEST(LpInfLocal, SameOptimumAsVertexEnumeration) {
       EXPECT_LT(rel(t_lp, ref), 1e-9) << what << ": lp " << t_lp << ", vertices " << ref;
       worst = std::max(worst, rel(t_lp, ref));
     }
-    std::cout << name << ": worst |t_lp - t_enumeration| / max(1, t) = " << format_number(worst) << " over "
-              << kStates << " random states\n";
+    std::cout << name << ": worst |t_lp - t_enumeration| / max(1, t) = " << format_number(worst) << " over " << kStates
+              << " random states\n";
   }
 }
 
@@ -288,9 +288,9 @@ TEST(LpInfLocal, DualityCertifiesTheOptimumUpToLongChains) {
     }
     EXPECT_GE(certified, kStates * 3 / 4) << "n = " << n;
     const double pivots = static_cast<double>(counter(*lp.method, "iterations")) / kStates;
-    std::cout << "n = " << n << ": " << certified << " of " << kStates << " states certified, worst |peak - dual| / max(1, t) = "
-              << format_number(worst) << ", least multiplier " << format_number(worst_mu) << ", " << pivots
-              << " pivots a solve\n";
+    std::cout << "n = " << n << ": " << certified << " of " << kStates
+              << " states certified, worst |peak - dual| / max(1, t) = " << format_number(worst)
+              << ", least multiplier " << format_number(worst_mu) << ", " << pivots << " pivots a solve\n";
   }
 }
 
@@ -455,8 +455,9 @@ TEST(LpInfLocal, DegenerateVertexWithEveryJointAtThePeak) {
       }
     }
     EXPECT_GT(degenerate_pivots, 0) << name << ": the construction should force degenerate pivots";
-    std::cout << name << ": every joint at the peak: worst |t - t*| " << format_number(worst_t) << ", |q_ddot - q_ddot*| "
-              << format_number(worst_qdd) << ", " << degenerate_pivots << " degenerate pivots\n";
+    std::cout << name << ": every joint at the peak: worst |t - t*| " << format_number(worst_t)
+              << ", |q_ddot - q_ddot*| " << format_number(worst_qdd) << ", " << degenerate_pivots
+              << " degenerate pivots\n";
   }
 }
 
@@ -748,7 +749,8 @@ TEST(LpInfLocal, DualSimplexFromAnInfeasibleWarmBasisReachesTheColdOptimum) {
           for (int i = 0; i < n; ++i) s.h[i] += scale * u(states.rng()) * std::abs(s.h[i]);
           s.b += scale * s.b.norm() * Eigen::Vector2d(u(states.rng()), u(states.rng()));
         }
-        const std::string what = "n = " + std::to_string(n) + " trial " + std::to_string(trial) + " move " + std::to_string(k);
+        const std::string what =
+            "n = " + std::to_string(n) + " trial " + std::to_string(trial) + " move " + std::to_string(k);
         const bool was_infeasible = static_cast<int>(previous.size()) == n - 1 && vertex_infeasible(p, s, previous);
         const Evaluated ew = evaluate(*warm.method, s), ec = evaluate(*cold.method, s);
         const double tw = checked_peak(p, s, ew, what + " warm"), tc = checked_peak(p, s, ec, what + " cold");
@@ -785,9 +787,8 @@ TEST(LpInfLocal, DualSimplexFromAnInfeasibleWarmBasisReachesTheColdOptimum) {
     EXPECT_GE(certified, compared / 2) << "n = " << n;
     std::cout << "n = " << n << ": " << infeasible << " of " << compared << " warm bases primal infeasible, "
               << continued << " dual continuations, " << counter(*warm.method, "cold_starts") << " cold starts, "
-              << certified << " warm answers certified, "
-              << counter(*warm.method, "dual_pivots") << " dual pivots; worst |t_warm - t_cold| / max(1, t) "
-              << format_number(worst) << "\n";
+              << certified << " warm answers certified, " << counter(*warm.method, "dual_pivots")
+              << " dual pivots; worst |t_warm - t_cold| / max(1, t) " << format_number(worst) << "\n";
   }
 }
 

@@ -5,8 +5,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "problems/io/problem_file.hpp"
 #include "bench/run/rollout.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -145,7 +145,8 @@ namespace {
 double peak_between(const Series& s, double a, double b) {
   double peak = 0;
   for (std::size_t k = 0; k < s.t.size(); ++k)
-    if (s.t[k] >= a && s.t[k] < b) peak = std::max(peak, s.tau_norm.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff());
+    if (s.t[k] >= a && s.t[k] < b)
+      peak = std::max(peak, s.tau_norm.col(static_cast<Eigen::Index>(k)).cwiseAbs().maxCoeff());
   return peak;
 }
 
@@ -162,8 +163,9 @@ TEST(HollerbachSuh, MinimumTorqueWhiplashOnTheLongProblem) {
     const RunRecord r = rollout(p, *m.method, o);
     const double early = peak_between(r.series, 0.0, 0.2), all = r.summary.tau_norm_peak;
     ASSERT_GT(early, 0.1) << "the path loads the arm from the start";
-    std::cout << name << ": peak |tau'| " << all << " over the run (" << to_string(r.status) << " at t = "
-              << r.series.t.back() << " s), " << early << " over the first 0.2 s, ratio " << all / early << "\n";
+    std::cout << name << ": peak |tau'| " << all << " over the run (" << to_string(r.status)
+              << " at t = " << r.series.t.back() << " s), " << early << " over the first 0.2 s, ratio " << all / early
+              << "\n";
     RecordProperty(std::string(name) + "_peak_ratio", std::to_string(all / early));
     if (std::string(name) == "hs-min-torque") {
       EXPECT_GE(all, 10.0 * early);

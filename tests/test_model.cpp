@@ -2,8 +2,8 @@
 // kinematics) against independent references: finite differences of the kinematics and energies,
 // the Lagrangian (Christoffel) form of the equations of motion, an energy balance along a simulated
 // motion and the textbook two-link arm.
-#include "problems/model/planar_chain.hpp"
 #include "problems/model/inverse_kinematics.hpp"
+#include "problems/model/planar_chain.hpp"
 #include "problems/model/planar_chain_derivatives.hpp"
 
 #include <gtest/gtest.h>
@@ -20,20 +20,19 @@
 
 namespace {
 
-using rrb::ChainWorkspace;
-using rrb::Matrix2Xd;
-using rrb::PlanarChain;
 using Eigen::MatrixXd;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
+using rrb::ChainWorkspace;
+using rrb::Matrix2Xd;
+using rrb::PlanarChain;
 
 constexpr double kPi = 3.14159265358979323846;
 
 // A chain with non-uniform, seeded-random parameters.
 PlanarChain make_chain(int n, const Vector2d& gravity, unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> mass(0.4, 3.0), length(0.3, 1.3), frac(0.15, 0.85),
-      inertia(0.005, 0.25);
+  std::uniform_real_distribution<double> mass(0.4, 3.0), length(0.3, 1.3), frac(0.15, 0.85), inertia(0.005, 0.25);
   PlanarChain c;
   for (int i = 0; i < n; ++i) {
     rrb::Link L;
@@ -98,8 +97,7 @@ VectorXd bias(const PlanarChain& c, const VectorXd& q, const VectorXd& qd, Chain
   return h;
 }
 
-VectorXd rnea(const PlanarChain& c, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd,
-              ChainWorkspace& ws) {
+VectorXd rnea(const PlanarChain& c, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd, ChainWorkspace& ws) {
   VectorXd tau(c.dof());
   rrb::inverse_dynamics(c, q, qd, qdd, ws, tau);
   return tau;
@@ -134,8 +132,7 @@ TEST(PlanarChainKinematics, JacobianMatchesFiniteDifferencesOfEndEffector) {
         VectorXd qp = q, qm = q;
         qp[j] += step;
         qm[j] -= step;
-        const Vector2d fd =
-            (rrb::end_effector(c, qp, ws) - rrb::end_effector(c, qm, ws)) / (2.0 * step);
+        const Vector2d fd = (rrb::end_effector(c, qp, ws) - rrb::end_effector(c, qm, ws)) / (2.0 * step);
         EXPECT_LE((J.col(j) - fd).norm(), tol) << "column " << j;
       }
     }
@@ -251,8 +248,7 @@ TEST(PlanarChainDynamics, KineticEnergyMatchesIndependentComVelocities) {
       double T = 0.0, omega = 0.0;
       for (int i = 0; i < n; ++i) {
         omega += qd[i];
-        T += 0.5 * c.links[i].mass * v.col(i).squaredNorm() +
-             0.5 * c.links[i].inertia * omega * omega;
+        T += 0.5 * c.links[i].mass * v.col(i).squaredNorm() + 0.5 * c.links[i].inertia * omega * omega;
       }
       EXPECT_NEAR(rrb::kinetic_energy(c, q, qd, ws), T, 1e-7 * std::max(1.0, T));
       // Potential energy from the same independent COM positions.
@@ -285,24 +281,20 @@ TEST(PlanarChainDynamics, BiasForcesMatchChristoffelForm) {
         VectorXd qp = q, qm = q;
         qp[k] += step;
         qm[k] -= step;
-        dM[static_cast<std::size_t>(k)] =
-            (mass_matrix(c, qp, ws) - mass_matrix(c, qm, ws)) / (2.0 * step);
-        g[k] = (rrb::potential_energy(c, qp, ws) - rrb::potential_energy(c, qm, ws)) /
-               (2.0 * step);
+        dM[static_cast<std::size_t>(k)] = (mass_matrix(c, qp, ws) - mass_matrix(c, qm, ws)) / (2.0 * step);
+        g[k] = (rrb::potential_energy(c, qp, ws) - rrb::potential_energy(c, qm, ws)) / (2.0 * step);
       }
       auto dm = [&](int i, int j, int k) { return dM[static_cast<std::size_t>(k)](i, j); };
       VectorXd ref(n);
       for (int i = 0; i < n; ++i) {
         double v = g[i];
         for (int j = 0; j < n; ++j)
-          for (int k = 0; k < n; ++k)
-            v += 0.5 * (dm(i, j, k) + dm(i, k, j) - dm(j, k, i)) * qd[j] * qd[k];
+          for (int k = 0; k < n; ++k) v += 0.5 * (dm(i, j, k) + dm(i, k, j) - dm(j, k, i)) * qd[j] * qd[k];
         ref[i] = v;
       }
       const VectorXd h = bias(c, q, qd, ws);
       const double scale = std::max(1.0, max_abs(ref));
-      EXPECT_LE(max_abs(h - ref), 1e-6 * scale)
-          << "h   " << h.transpose() << "\nref " << ref.transpose();
+      EXPECT_LE(max_abs(h - ref), 1e-6 * scale) << "h   " << h.transpose() << "\nref " << ref.transpose();
       // Gravity alone: bias forces at rest are the gradient of the potential energy.
       const VectorXd h0 = bias(c, q, VectorXd::Zero(n), ws);
       EXPECT_LE(max_abs(h0 - g), 1e-6 * std::max(1.0, max_abs(g)))
@@ -343,8 +335,7 @@ TEST(PlanarChainDynamics, InverseDynamicsEqualsMassMatrixTimesQddPlusBias) {
       const VectorXd tau = rnea(c, q, qd, qdd, ws);
       const VectorXd ref = mass_matrix(c, q, ws) * qdd + bias(c, q, qd, ws);
       const double scale = std::max(1.0, max_abs(ref));
-      EXPECT_LE(max_abs(tau - ref), 1e-10 * scale)
-          << "tau " << tau.transpose() << "\nref " << ref.transpose();
+      EXPECT_LE(max_abs(tau - ref), 1e-10 * scale) << "tau " << tau.transpose() << "\nref " << ref.transpose();
     }
   }
 }
@@ -379,8 +370,8 @@ struct SimResult {
 
 // Integrates qdd = M^-1 (tau(t) - h) with the work W = int tau . qd as an extra state.
 template <class Torque>
-SimResult simulate_energy_balance(const PlanarChain& c, const VectorXd& q0, const VectorXd& qd0,
-                                  Torque torque, double duration, double dt) {
+SimResult simulate_energy_balance(const PlanarChain& c, const VectorXd& q0, const VectorXd& qd0, Torque torque,
+                                  double duration, double dt) {
   const int n = c.dof();
   ChainWorkspace ws(c);
   MatrixXd M(n, n);
@@ -398,8 +389,7 @@ SimResult simulate_energy_balance(const PlanarChain& c, const VectorXd& q0, cons
     return dx;
   };
   auto energy = [&](const VectorXd& x) {
-    return rrb::kinetic_energy(c, x.head(n), x.segment(n, n), ws) +
-           rrb::potential_energy(c, x.head(n), ws);
+    return rrb::kinetic_energy(c, x.head(n), x.segment(n, n), ws) + rrb::potential_energy(c, x.head(n), ws);
   };
   VectorXd x(2 * n + 1);
   x << q0, qd0, 0.0;
@@ -488,14 +478,13 @@ TEST(PlanarChainDynamics, TwoLinkClosedForm) {
         Mref(0, 1) = Mref(1, 0) = I2 + m2 * (a2 * a2 + l1 * a2 * c2);
         Mref(1, 1) = I2 + m2 * a2 * a2;
         Eigen::Vector2d href;
-        href[0] = -m2 * l1 * a2 * s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) +
-                  (m1 * a1 + m2 * l1) * gmag * c1 + m2 * a2 * gmag * c12;
+        href[0] = -m2 * l1 * a2 * s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) + (m1 * a1 + m2 * l1) * gmag * c1 +
+                  m2 * a2 * gmag * c12;
         href[1] = m2 * l1 * a2 * s2 * qd[0] * qd[0] + m2 * a2 * gmag * c12;
         const MatrixXd M = mass_matrix(c, q, ws);
         const VectorXd h = bias(c, q, qd, ws);
         EXPECT_LE(max_abs(M - Mref), 1e-12 * max_abs(Mref)) << "M\n" << M << "\nref\n" << Mref;
-        EXPECT_LE(max_abs(h - href),
-                  1e-12 * std::max(1.0, max_abs(href)))
+        EXPECT_LE(max_abs(h - href), 1e-12 * std::max(1.0, max_abs(href)))
             << "h " << h.transpose() << "\nref " << href.transpose();
       }
     }

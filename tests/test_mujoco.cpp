@@ -8,9 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstring>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -19,20 +19,19 @@
 
 namespace {
 
-using rrb::ChainWorkspace;
-using rrb::Matrix2Xd;
-using rrb::PlanarChain;
 using Eigen::MatrixXd;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
+using rrb::ChainWorkspace;
+using rrb::Matrix2Xd;
+using rrb::PlanarChain;
 using RowMajorMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 constexpr double kPi = 3.14159265358979323846;
 
 PlanarChain make_chain(int n, const Vector2d& gravity, unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> mass(0.4, 3.0), length(0.3, 1.3), frac(0.15, 0.85),
-      inertia(0.005, 0.25);
+  std::uniform_real_distribution<double> mass(0.4, 3.0), length(0.3, 1.3), frac(0.15, 0.85), inertia(0.005, 0.25);
   PlanarChain c;
   for (int i = 0; i < n; ++i) {
     rrb::Link L;
@@ -72,8 +71,8 @@ std::string chain_mjcf(const PlanarChain& c) {
     const double iz = L.inertia, eps = 1e-3;
     x << "<body name=\"link" << i << "\" pos=\"" << pos << " 0 0\">\n"
       << "<joint name=\"q" << i << "\" type=\"hinge\" pos=\"0 0 0\" axis=\"0 0 1\"/>\n"
-      << "<inertial pos=\"" << L.com << " 0 0\" mass=\"" << L.mass << "\" diaginertia=\"" << eps
-      << " " << iz + 0.5 * eps << " " << iz << "\"/>\n";
+      << "<inertial pos=\"" << L.com << " 0 0\" mass=\"" << L.mass << "\" diaginertia=\"" << eps << " "
+      << iz + 0.5 * eps << " " << iz << "\"/>\n";
     if (i == n - 1) x << "<site name=\"tip\" pos=\"" << L.length << " 0 0\"/>\n";
   }
   for (int i = 0; i < n; ++i) x << "</body>\n";
@@ -161,9 +160,7 @@ void compare_with_mujoco(const PlanarChain& c, unsigned seed) {
     EXPECT_NEAR(tip_pos[1], x.y(), 1e-12);
     EXPECT_NEAR(tip_pos[2], 0.0, 1e-12);
     mj_jacSite(m.get(), d.get(), jacp.data(), nullptr, tip);
-    EXPECT_LE(max_abs(jacp.topRows(2) - J), 1e-12 * max_abs(J)) << "MuJoCo\n"
-                                                                 << jacp << "\nrrb\n"
-                                                                 << J;
+    EXPECT_LE(max_abs(jacp.topRows(2) - J), 1e-12 * max_abs(J)) << "MuJoCo\n" << jacp << "\nrrb\n" << J;
 
     // Joint-space inertia.
     mj_fullM(m.get(), Mmj.data(), d->qM);
@@ -174,8 +171,7 @@ void compare_with_mujoco(const PlanarChain& c, unsigned seed) {
     mj_rne(m.get(), d.get(), 0, hmj.data());
     rrb::bias_forces(c, q, qd, ws, h);
     const double hscale = std::max(1e-6, max_abs(hmj));
-    EXPECT_LE(max_abs(h - hmj), 1e-9 * hscale)
-        << "MuJoCo " << hmj.transpose() << "\nrrb    " << h.transpose();
+    EXPECT_LE(max_abs(h - hmj), 1e-9 * hscale) << "MuJoCo " << hmj.transpose() << "\nrrb    " << h.transpose();
     // mj_forward's own bias forces agree with the explicit RNE call.
     for (int i = 0; i < n; ++i) EXPECT_NEAR(d->qfrc_bias[i], hmj[i], 1e-12 * hscale);
 
@@ -185,8 +181,7 @@ void compare_with_mujoco(const PlanarChain& c, unsigned seed) {
     VectorXd tau_mj(n), tau(n);
     mj_rne(m.get(), d.get(), 1, tau_mj.data());
     rrb::inverse_dynamics(c, q, qd, qdd, ws, tau);
-    EXPECT_LE(max_abs(tau - tau_mj),
-              1e-9 * std::max(1e-6, max_abs(tau_mj)))
+    EXPECT_LE(max_abs(tau - tau_mj), 1e-9 * std::max(1e-6, max_abs(tau_mj)))
         << "MuJoCo " << tau_mj.transpose() << "\nrrb    " << tau.transpose();
 
     for (int i = 0; i < n; ++i) {
@@ -197,8 +192,7 @@ void compare_with_mujoco(const PlanarChain& c, unsigned seed) {
     VectorXd g_mj(n), g(n);
     mj_rne(m.get(), d.get(), 0, g_mj.data());
     rrb::bias_forces(c, q, VectorXd::Zero(n), ws, g);
-    EXPECT_LE(max_abs(g - g_mj),
-              1e-9 * std::max(1e-6, max_abs(g_mj)))
+    EXPECT_LE(max_abs(g - g_mj), 1e-9 * std::max(1e-6, max_abs(g_mj)))
         << "MuJoCo " << g_mj.transpose() << "\nrrb    " << g.transpose();
   }
 }
@@ -219,8 +213,6 @@ TEST(PlanarChainVsMujoco, FiveLinksTiltedGravity) {
   compare_with_mujoco(make_chain(5, Vector2d(1.3, -9.2), 7015), 8015);
 }
 
-TEST(PlanarChainVsMujoco, FiveLinksNoGravity) {
-  compare_with_mujoco(make_chain(5, Vector2d(0.0, 0.0), 7025), 8025);
-}
+TEST(PlanarChainVsMujoco, FiveLinksNoGravity) { compare_with_mujoco(make_chain(5, Vector2d(0.0, 0.0), 7025), 8025); }
 
 }  // namespace

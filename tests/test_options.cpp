@@ -21,9 +21,7 @@ struct DemoOptions {
     b.boolean("flag", &DemoOptions::flag, "a switch");
     b.choice("rule", &DemoOptions::rule, "pair rule", {"consecutive", "extremes"});
   }
-  static std::string validate(const DemoOptions& o) {
-    return o.r + o.k > 1.8 ? "r + k <= 1.8" : "";
-  }
+  static std::string validate(const DemoOptions& o) { return o.r + o.k > 1.8 ? "r + k <= 1.8" : ""; }
 };
 
 OptionBinder<DemoOptions> binder() {

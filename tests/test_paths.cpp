@@ -26,8 +26,8 @@ void expect_derivatives(const Path& path, double tol) {
 }
 
 TEST(Paths, PiecewisePolynomialDerivativesAndPieces) {
-  PiecewisePolynomialPath path({{0.0, 1.0, {1.0, 2.0, -0.5, 0.25}, {0.0, 0.0, 3.0}},
-                                {1.0, 2.5, {2.75, 1.75, 0.0, 0.0}, {0.0, 6.0, -3.0, 1.0}}});
+  PiecewisePolynomialPath path(
+      {{0.0, 1.0, {1.0, 2.0, -0.5, 0.25}, {0.0, 0.0, 3.0}}, {1.0, 2.5, {2.75, 1.75, 0.0, 0.0}, {0.0, 6.0, -3.0, 1.0}}});
   expect_derivatives(path, 1e-8);
   EXPECT_EQ(path.num_pieces(), 2);
   EXPECT_EQ(path.piece_at(0.0), 0);
@@ -66,7 +66,7 @@ TEST(Paths, LineBangBangHasTwoPiecesWithAnAccelerationJump) {
   const PathPoint left = path.eval(1.0, 0), right = path.eval(1.0, 1);
   EXPECT_LT((left.x - right.x).norm(), 1e-15);
   EXPECT_LT((left.xd - right.xd).norm(), 1e-15);
-  EXPECT_LT((left.xdd + right.xdd).norm(), 1e-15);  // +a then -a
+  EXPECT_LT((left.xdd + right.xdd).norm(), 1e-15);                  // +a then -a
   EXPECT_NEAR(left.xdd.norm(), 4.0 / 4.0 * (b - a).norm(), 1e-14);  // s'' = 4 / D^2
   EXPECT_LT((path.eval(2.0).x - b).norm(), 1e-15);
   EXPECT_LT(path.eval(2.0).xd.norm(), 1e-15);
@@ -94,8 +94,8 @@ TEST(Paths, CircleAtAConstantRate) {
   expect_derivatives(path, 1e-7);
   const double w = 2 * std::numbers::pi * 2.0 / 4.0;
   for (double t : {0.0, 1.3, 4.0}) {
-    EXPECT_NEAR(path.eval(t).xd.norm(), 0.5 * w, 1e-14);          // constant speed
-    EXPECT_NEAR(path.eval(t).xdd.norm(), 0.5 * w * w, 1e-13);     // centripetal only
+    EXPECT_NEAR(path.eval(t).xd.norm(), 0.5 * w, 1e-14);       // constant speed
+    EXPECT_NEAR(path.eval(t).xdd.norm(), 0.5 * w * w, 1e-13);  // centripetal only
   }
   EXPECT_LT((path.eval(4.0).x - path.eval(0.0).x).norm(), 1e-14);  // whole revolutions
 }

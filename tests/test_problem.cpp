@@ -115,17 +115,33 @@ struct BadCase {
 TEST(Problem, BadInputNamesFileAndField) {
   const std::vector<BadCase> cases = {
       {"start off the path", [](json& j) { j["initial"]["q_deg"][0] = 46; }, "/initial/q_deg"},
-      {"start velocity off the path", [](json& j) { j["initial"]["qd"] = {0.1, 0, 0}; }, "/initial/qd"},
+      {"start velocity off the path",
+       [](json& j) {
+         j["initial"]["qd"] = {0.1, 0, 0};
+       },
+       "/initial/qd"},
       {"missing field", [](json& j) { j.erase("dt"); }, "/dt"},
-      {"tau_max length", [](json& j) { j["robot"]["tau_max"] = {54, 24}; }, "/robot/tau_max"},
-      {"q0 length", [](json& j) { j["initial"]["q_deg"] = {45, -135}; }, "/initial/q_deg"},
+      {"tau_max length",
+       [](json& j) {
+         j["robot"]["tau_max"] = {54, 24};
+       },
+       "/robot/tau_max"},
+      {"q0 length",
+       [](json& j) {
+         j["initial"]["q_deg"] = {45, -135};
+       },
+       "/initial/q_deg"},
       {"negative mass", [](json& j) { j["robot"]["links"][1]["mass"] = -1; }, "/robot/links/1/mass"},
       {"negative inertia", [](json& j) { j["robot"]["links"][0]["inertia"] = -0.1; }, "/robot/links/0/inertia"},
       {"zero tau_max", [](json& j) { j["robot"]["tau_max"][2] = 0; }, "/robot/tau_max/2"},
       {"dt above duration", [](json& j) { j["dt"] = 1.0; }, "/dt"},
       {"dt zero", [](json& j) { j["dt"] = 0; }, "/dt"},
       {"wrong type", [](json& j) { j["duration"] = "long"; }, "/duration"},
-      {"unknown field", [](json& j) { j["robot"]["gravty"] = {0, 0}; }, "/robot/gravty"},
+      {"unknown field",
+       [](json& j) {
+         j["robot"]["gravty"] = {0, 0};
+       },
+       "/robot/gravty"},
       {"unknown path type", [](json& j) { j["path"]["type"] = "spline"; }, "/path/type"},
       {"path too short", [](json& j) { j["duration"] = 0.5; }, "/path"},
       {"out of reach", [](json& j) { j["path"]["segments"][0]["x"][2] = 40.0; }, "/path"},
@@ -157,9 +173,7 @@ TEST(Problem, UnreadableAndTruncatedFiles) {
   const auto dir = std::filesystem::temp_directory_path() / "rrb_test_problem";
   std::filesystem::create_directories(dir);
   const std::string truncated = (dir / "truncated.json").string();
-  {
-    std::ofstream(truncated) << issue_example().dump().substr(0, 120);
-  }
+  { std::ofstream(truncated) << issue_example().dump().substr(0, 120); }
   try {
     read_problem_file(truncated);
     ADD_FAILURE() << "truncated file accepted";

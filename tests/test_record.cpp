@@ -73,13 +73,20 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(a.message, b.message);
   EXPECT_EQ(a.measured, b.measured);
   const RunSummary &s = a.summary, &t = b.summary;
-  for (auto [x, y] : {std::pair{s.eps_mean, t.eps_mean}, {s.eps_max, t.eps_max}, {s.beta_mean, t.beta_mean},
-                      {s.beta_max, t.beta_max}, {s.tau_norm_peak, t.tau_norm_peak},
-                      {s.path_error_max, t.path_error_max}, {s.path_error_rms, t.path_error_rms},
+  for (auto [x, y] : {std::pair{s.eps_mean, t.eps_mean},
+                      {s.eps_max, t.eps_max},
+                      {s.beta_mean, t.beta_mean},
+                      {s.beta_max, t.beta_max},
+                      {s.tau_norm_peak, t.tau_norm_peak},
+                      {s.path_error_max, t.path_error_max},
+                      {s.path_error_rms, t.path_error_rms},
                       {s.time_per_step.median_us, t.time_per_step.median_us},
-                      {s.time_per_step.p95_us, t.time_per_step.p95_us}, {s.time_per_step.max_us, t.time_per_step.max_us},
-                      {s.runner_overhead_per_step_us, t.runner_overhead_per_step_us}, {s.setup_s, t.setup_s},
-                      {s.time_per_path_s, t.time_per_path_s}, {s.time_total_s, t.time_total_s}})
+                      {s.time_per_step.p95_us, t.time_per_step.p95_us},
+                      {s.time_per_step.max_us, t.time_per_step.max_us},
+                      {s.runner_overhead_per_step_us, t.runner_overhead_per_step_us},
+                      {s.setup_s, t.setup_s},
+                      {s.time_per_path_s, t.time_per_path_s},
+                      {s.time_total_s, t.time_total_s}})
     EXPECT_EQ(x, y);
   EXPECT_EQ(s.steps, t.steps);
   EXPECT_EQ(s.nodes, t.nodes);
@@ -112,9 +119,12 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
     EXPECT_EQ(a.series.eps, b.series.eps);
     EXPECT_EQ(a.series.beta, b.series.beta);
     EXPECT_EQ(a.series.path_error, b.series.path_error);
-    for (auto [x, y] : {std::pair{&a.series.q, &b.series.q}, {&a.series.qd, &b.series.qd},
-                        {&a.series.qdd, &b.series.qdd}, {&a.series.tau, &b.series.tau},
-                        {&a.series.tau_norm, &b.series.tau_norm}, {&a.series.x, &b.series.x}})
+    for (auto [x, y] : {std::pair{&a.series.q, &b.series.q},
+                        {&a.series.qd, &b.series.qd},
+                        {&a.series.qdd, &b.series.qdd},
+                        {&a.series.tau, &b.series.tau},
+                        {&a.series.tau_norm, &b.series.tau_norm},
+                        {&a.series.x, &b.series.x}})
       EXPECT_EQ(*x, *y);
   }
 }
@@ -205,13 +215,8 @@ TEST_F(Record, SchemaVersionOneStillReads) {
 TEST(RecordJson, RefusalsNameTheField) {
   const nlohmann::json good = run_to_json(full_record());
   const std::vector<std::pair<std::string, nlohmann::json>> bad = {
-      {"/method", nullptr},
-      {"/status", "finished"},
-      {"/cell/key", "0123"},
-      {"/series_id", "../../etc/passwd"},
-      {"/summary/steps", -1},
-      {"/options", "r=0.3"},
-      {"/kind", "remote"},
+      {"/method", nullptr},   {"/status", "finished"}, {"/cell/key", "0123"}, {"/series_id", "../../etc/passwd"},
+      {"/summary/steps", -1}, {"/options", "r=0.3"},   {"/kind", "remote"},
   };
   for (const auto& [pointer, value] : bad) {
     nlohmann::json j = good;

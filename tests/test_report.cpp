@@ -19,12 +19,12 @@
 #include <set>
 #include <sstream>
 
-#include "problems/io/problem_file.hpp"
+#include "bench/record/results_io.hpp"
 #include "bench/report/gnuplot.hpp"
 #include "bench/report/report.hpp"
-#include "bench/record/results_io.hpp"
 #include "bench/run/method_spec.hpp"
 #include "bench/run/runner.hpp"
+#include "problems/io/problem_file.hpp"
 
 namespace rrb {
 namespace {
@@ -260,12 +260,11 @@ struct Synthetic {
 };
 
 const double nan = std::numeric_limits<double>::quiet_NaN();
-const Synthetic kSet[] = {
-    {"A", 3, Status::ok, 2.0, 0.5, true, 0},   {"A", 4, Status::ok, 4.5, 0.6, true, 0},
-    {"A", 8, Status::ok, 9.0, 0.7, true, 0},   {"B", 3, Status::ok, 20.0, 0.4, true, 0},
-    {"B", 4, Status::ok, 30.0, 0.9, true, 0},  {"B", 8, Status::time_limit, nan, nan, true, 0.01},
-    {"C", 3, Status::ok, 1.0, 2.0, true, 0},   {"C", 4, Status::crash, nan, nan, false, 0},
-    {"C", 8, Status::ok, 100.0, 0.35, true, 0}};
+const Synthetic kSet[] = {{"A", 3, Status::ok, 2.0, 0.5, true, 0},   {"A", 4, Status::ok, 4.5, 0.6, true, 0},
+                          {"A", 8, Status::ok, 9.0, 0.7, true, 0},   {"B", 3, Status::ok, 20.0, 0.4, true, 0},
+                          {"B", 4, Status::ok, 30.0, 0.9, true, 0},  {"B", 8, Status::time_limit, nan, nan, true, 0.01},
+                          {"C", 3, Status::ok, 1.0, 2.0, true, 0},   {"C", 4, Status::crash, nan, nan, false, 0},
+                          {"C", 8, Status::ok, 100.0, 0.35, true, 0}};
 constexpr int kSteps = 1000;  // every ok run's steps
 constexpr int kRepeatB8 = 2;
 
@@ -425,7 +424,7 @@ TEST(Report, ScalingCountsRunsThatEndedEarly) {
   add(3, Status::ok, 1000, 3.0);
   add(6, Status::solver_error, 400, 12.0);  // diverged after 400 steps: counts
   add(12, Status::ok, 1000, 48.0);
-  add(24, Status::singular, 2, 1e6);        // two steps: too few to count
+  add(24, Status::singular, 2, 1e6);  // two steps: too few to count
   add(24, Status::ok, 100, 1e6, RunKind::whole_path);
   const fs::path dir = fresh_dir("scaling_early");
   write_report(new_document(std::move(runs)), "early.json", dir.string());
@@ -524,9 +523,18 @@ RunRecord series_record(const std::string& problem, const std::string& method, d
   return r;
 }
 
-const char* const kMethods[] = {"tma",           "weighted-pinv",   "hs-pinv",         "hs-min-torque",
-                                "hs-min-torque-range", "hs-inertia-pinv", "nk-inv-inertia", "lp-inf-local",
-                                "ipopt-inf-local", "nlopt-inf-local", "ipopt-inf-global", "mystery-method"};
+const char* const kMethods[] = {"tma",
+                                "weighted-pinv",
+                                "hs-pinv",
+                                "hs-min-torque",
+                                "hs-min-torque-range",
+                                "hs-inertia-pinv",
+                                "nk-inv-inertia",
+                                "lp-inf-local",
+                                "ipopt-inf-local",
+                                "nlopt-inf-local",
+                                "ipopt-inf-global",
+                                "mystery-method"};
 const std::set<std::string> kCoinciding = {"lp-inf-local", "ipopt-inf-local", "nlopt-inf-local"};
 
 // Each method's level; the three local infinity-norm methods differ by 1e-12 relative (coincide),
@@ -619,9 +627,8 @@ TEST_F(ManyMethods, CoincidingCurvesShareOneEntryAndFamiliesGetPanels) {
   }
   // The profiles' curves coincide too (the same ratios on both problems).
   const auto profile = titled_curves(read(*dir_ / "data" / "profile-time.gp"));
-  EXPECT_TRUE(std::any_of(profile.begin(), profile.end(), [](const auto& c) {
-    return c.first == "lp-inf-local = ipopt-inf-local = nlopt-inf-local";
-  }));
+  EXPECT_TRUE(std::any_of(profile.begin(), profile.end(),
+                          [](const auto& c) { return c.first == "lp-inf-local = ipopt-inf-local = nlopt-inf-local"; }));
   const auto plots = linked_plots(*md_);
   check_plots(*dir_, plots);
   for (const auto& [stem, svg] : plots)  // committed PNGs stay modest

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <random>
 
-#include "problems/io/problem_file.hpp"
 #include "bench/record/results_io.hpp"
 #include "bench/run/rollout.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -93,8 +93,7 @@ TEST(Rollout, StretchedArmIsSingularWithTimeAndFiniteResults) {
   // With the threshold far too low the integration diverges first: still a status, still finite.
   const RunRecord d = run(p, "hs-pinv", {}, {{"min_rcond", "1e-9"}});
   EXPECT_NE(d.status, Status::ok);
-  EXPECT_EQ(run_to_json(d).dump().find("null"), std::string::npos)
-      << d.message;
+  EXPECT_EQ(run_to_json(d).dump().find("null"), std::string::npos) << d.message;
 }
 
 // A method that counts its calls and can be told to return NaN.

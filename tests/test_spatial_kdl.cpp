@@ -106,11 +106,11 @@ TEST_P(SpatialVsKdl, DynamicsAndJacobiansAgree) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Arms, SpatialVsKdl,
-    ::testing::Values(Case{"panda", read_text(rrb::testing::kPanda.file), "panda_link0", "panda_link8"},
-                      Case{"iiwa14", read_text(rrb::testing::kIiwa.file), "base", "iiwa_link_ee"},
-                      Case{"panda_with_hand", panda_with_hand(), "panda_link0", "camera"}),
-    [](const auto& arm) { return arm.param.name; });
+INSTANTIATE_TEST_SUITE_P(Arms, SpatialVsKdl,
+                         ::testing::Values(Case{"panda", read_text(rrb::testing::kPanda.file), "panda_link0",
+                                                "panda_link8"},
+                                           Case{"iiwa14", read_text(rrb::testing::kIiwa.file), "base", "iiwa_link_ee"},
+                                           Case{"panda_with_hand", panda_with_hand(), "panda_link0", "camera"}),
+                         [](const auto& arm) { return arm.param.name; });
 
 }  // namespace

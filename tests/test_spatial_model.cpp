@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "problems/model/dual.hpp"
-#include "problems/model/spatial_templates.hpp"
 #include "problems/model/planar_chain.hpp"
+#include "problems/model/spatial_templates.hpp"
 #include "spatial_arms.hpp"
 
 namespace {
@@ -83,8 +83,9 @@ TEST_P(SpatialInvariants, JdotQdotMatchesFiniteDifferencesOfJAlongQdot) {
     rrb::spatial_jacobian(c, q + step * qd, ws, Jp);
     rrb::spatial_jacobian(c, q - step * qd, ws, Jm);
     const Vector6d fd = (Jp - Jm) * qd / (2.0 * step);
-    EXPECT_LE(max_abs(a - fd), 1e-7 * std::max(1.0, max_abs(a)))
-        << "state " << s << "\n" << a.transpose() << "\n" << fd.transpose();
+    EXPECT_LE(max_abs(a - fd), 1e-7 * std::max(1.0, max_abs(a))) << "state " << s << "\n"
+                                                                 << a.transpose() << "\n"
+                                                                 << fd.transpose();
   }
 }
 
@@ -151,7 +152,7 @@ TEST_P(SpatialInvariants, NewtonEulerTemplateOnDualsMatchesFiniteDifferences) {
       for (int j = 0; j < n; ++j) {
         VectorXdual Q = q.cast<Dual>(), QD = qd.cast<Dual>(), QDD = qdd.cast<Dual>(), T(n), Tb(n);
         (wrt == 0 ? Q : QD)[j].d = 1.0;
-        rrb::spatial_rnea(c, Q, QD, QDD, wd, T);        // world coordinates
+        rrb::spatial_rnea(c, Q, QD, QDD, wd, T);         // world coordinates
         rrb::spatial_rnea_body(c, Q, QD, &QDD, wd, Tb);  // body coordinates (the fast path)
         const double step = 1e-6;
         VectorXd qp = q, qm = q, qdp = qd, qdm = qd;
@@ -172,9 +173,13 @@ TEST_P(SpatialInvariants, NewtonEulerTemplateOnDualsMatchesFiniteDifferences) {
           value[i] = T[i].v;
         }
         EXPECT_LE(max_abs(ad - fd), 1e-6 * std::max(1.0, max_abs(fd)))
-            << (wrt == 0 ? "d tau/d q_" : "d tau/d qd_") << j << "\n" << ad.transpose() << "\n" << fd.transpose();
+            << (wrt == 0 ? "d tau/d q_" : "d tau/d qd_") << j << "\n"
+            << ad.transpose() << "\n"
+            << fd.transpose();
         EXPECT_LE(max_abs(adb - fd), 1e-6 * std::max(1.0, max_abs(fd)))
-            << (wrt == 0 ? "body d tau/d q_" : "body d tau/d qd_") << j << "\n" << adb.transpose() << "\n" << fd.transpose();
+            << (wrt == 0 ? "body d tau/d q_" : "body d tau/d qd_") << j << "\n"
+            << adb.transpose() << "\n"
+            << fd.transpose();
         // The dual's value part is the double result.
         rrb::inverse_dynamics(c, q, qd, qdd, ws, tp);
         EXPECT_LE(max_abs(value - tp), 1e-12 * max_abs(tp));
@@ -183,8 +188,7 @@ TEST_P(SpatialInvariants, NewtonEulerTemplateOnDualsMatchesFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Arms, SpatialInvariants,
-                         ::testing::Values(rrb::testing::kPanda, rrb::testing::kIiwa),
+INSTANTIATE_TEST_SUITE_P(Arms, SpatialInvariants, ::testing::Values(rrb::testing::kPanda, rrb::testing::kIiwa),
                          [](const auto& arm) { return arm.param.name; });
 
 TEST(SpatialArms, LimitsAndNamesAreRead) {
@@ -219,8 +223,8 @@ std::string planar_urdf(const rrb::PlanarChain& p) {
       x << "base";
     else
       x << 'l' << i - 1;
-    x << "\"/><child link=\"l" << i
-      << "\"/><origin xyz=\"" << at << " 0 0\"/><axis xyz=\"0 0 1\"/><limit effort=\"50\" velocity=\"1\"/></joint>\n"
+    x << "\"/><child link=\"l" << i << "\"/><origin xyz=\"" << at
+      << " 0 0\"/><axis xyz=\"0 0 1\"/><limit effort=\"50\" velocity=\"1\"/></joint>\n"
       << "<link name=\"l" << i << "\"><inertial><origin xyz=\"" << L.com << " 0 0\"/><mass value=\"" << L.mass
       << "\"/><inertia ixx=\"" << 0.6 * L.inertia << "\" iyy=\"" << 0.7 * L.inertia << "\" izz=\"" << L.inertia
       << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n";
@@ -235,9 +239,9 @@ TEST(SpatialPlanar, ThreeLinkChainMatchesThePlanarModel) {
   p.gravity = Eigen::Vector2d(1.2, -9.3);
   p.tau_max = VectorXd::Constant(3, 50.0);
   p.tau_min = -p.tau_max;
-  const SpatialChain c = rrb::parse_urdf_chain(planar_urdf(p), "planar.urdf", "base", "l2",
-                                               Vector3d(p.links[2].length, 0.0, 0.0),
-                                               Vector3d(p.gravity.x(), p.gravity.y(), 0.0));
+  const SpatialChain c =
+      rrb::parse_urdf_chain(planar_urdf(p), "planar.urdf", "base", "l2", Vector3d(p.links[2].length, 0.0, 0.0),
+                            Vector3d(p.gravity.x(), p.gravity.y(), 0.0));
   ASSERT_EQ(c.dof(), 3);
   EXPECT_TRUE(std::isinf(c.q_max[0]));
   rrb::ChainWorkspace pw(p);

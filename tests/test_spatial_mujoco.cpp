@@ -10,10 +10,10 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstring>
-#include <iomanip>
-#include <regex>
 #include <fstream>
+#include <iomanip>
 #include <memory>
+#include <regex>
 #include <sstream>
 
 #include "spatial_arms.hpp"
@@ -44,13 +44,11 @@ std::string principal_inertial(const std::smatch& m) {
   Matrix3d V = eig.eigenvectors();
   if (V.determinant() < 0) V.col(2) = -V.col(2);
   // URDF rpy: R = Rz(yaw) Ry(pitch) Rx(roll).
-  const double pitch = std::asin(-V(2, 0)), roll = std::atan2(V(2, 1), V(2, 2)),
-               yaw = std::atan2(V(1, 0), V(0, 0));
+  const double pitch = std::asin(-V(2, 0)), roll = std::atan2(V(2, 1), V(2, 2)), yaw = std::atan2(V(1, 0), V(0, 0));
   std::ostringstream o;
-  o << std::setprecision(17) << "<inertial><origin xyz=\"" << m[1].str() << "\" rpy=\"" << roll << " "
-    << pitch << " " << yaw << "\"/><mass value=\"" << m[2].str() << "\"/><inertia ixx=\""
-    << eig.eigenvalues()[0] << "\" iyy=\"" << eig.eigenvalues()[1] << "\" izz=\"" << eig.eigenvalues()[2]
-    << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>";
+  o << std::setprecision(17) << "<inertial><origin xyz=\"" << m[1].str() << "\" rpy=\"" << roll << " " << pitch << " "
+    << yaw << "\"/><mass value=\"" << m[2].str() << "\"/><inertia ixx=\"" << eig.eigenvalues()[0] << "\" iyy=\""
+    << eig.eigenvalues()[1] << "\" izz=\"" << eig.eigenvalues()[2] << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>";
   return o.str();
 }
 
@@ -182,8 +180,7 @@ TEST_P(SpatialVsMujoco, InertiaBiasForcesAndJacobianAgree) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Arms, SpatialVsMujoco,
-                         ::testing::Values(rrb::testing::kPanda, rrb::testing::kIiwa),
+INSTANTIATE_TEST_SUITE_P(Arms, SpatialVsMujoco, ::testing::Values(rrb::testing::kPanda, rrb::testing::kIiwa),
                          [](const auto& arm) { return arm.param.name; });
 
 }  // namespace

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "problems/io/problem_file.hpp"
 #include "bench/run/start_optimiser.hpp"
 #include "problems/io/json_input.hpp"
+#include "problems/io/problem_file.hpp"
 #include "problems/load_measures.hpp"
 #include "solvers/method.hpp"
 

@@ -1,8 +1,8 @@
 // Suites: grid expansion, cell keys, shards, the child-process runner (crash, overrun, resume,
 // parallel jobs), merging shards, and the command line (dry run, interrupt and resume).
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <fcntl.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,10 +15,10 @@
 #include <sstream>
 #include <thread>
 
-#include "problems/io/problem_file.hpp"
 #include "bench/record/results_io.hpp"
 #include "bench/suite/suite_run.hpp"
 #include "problems/io/json_input.hpp"
+#include "problems/io/problem_file.hpp"
 #include "run_rrbench.hpp"
 #include "solvers/method.hpp"
 
@@ -82,7 +82,8 @@ class SuiteTest : public ::testing::Test {
 nlohmann::json measured(nlohmann::json r) {
   for (const char* k : {"provenance", "wall_s", "jobs", "timing_comparable"}) r.erase(k);
   if (r.contains("summary"))
-    for (const char* k : {"time_per_step_us", "runner_overhead_per_step_us", "setup_s", "time_total_s", "time_per_path_s"})
+    for (const char* k :
+         {"time_per_step_us", "runner_overhead_per_step_us", "setup_s", "time_total_s", "time_per_path_s"})
       r["summary"].erase(k);
   return r;
 }
@@ -110,7 +111,8 @@ TEST(SuiteGrid, ExpandsTheProductInOrder) {
 TEST(SuiteShard, ShardsPartitionTheCells) {
   EXPECT_EQ(parse_shard("3/8").index, 3u);
   EXPECT_EQ(parse_shard("3/8").count, 8u);
-  for (const char* bad : {"0/4", "5/4", "1/0", "a/b", "2", "-1/3", "1/3x", "", "1/ 3", "1/-3", " 1/3", "1/3/4"}) EXPECT_THROW(parse_shard(bad), InputError) << bad;
+  for (const char* bad : {"0/4", "5/4", "1/0", "a/b", "2", "-1/3", "1/3x", "", "1/ 3", "1/-3", " 1/3", "1/3/4"})
+    EXPECT_THROW(parse_shard(bad), InputError) << bad;
   const Suite s = load_suite("sweeps");
   for (std::size_t n : {1u, 2u, 3u, 7u}) {
     std::multiset<std::size_t> seen;
@@ -144,7 +146,8 @@ TEST_F(SuiteTest, CellsAreTheProductAndKeysFollowContent) {
   const fs::path pf = write("p.json", p);
   p["robot"]["tau_max"][0] = 55.0;
   const fs::path pf2 = write("p2.json", p);
-  nlohmann::json files = {{"experiments", {{{"problems", {{{"file", "p.json"}}, {{"file", "p2.json"}}}}, {"methods", {"hs-pinv"}}}}}};
+  nlohmann::json files = {
+      {"experiments", {{{"problems", {{{"file", "p.json"}}, {{"file", "p2.json"}}}}, {"methods", {"hs-pinv"}}}}}};
   const Suite s3 = load_suite(write("t3.json", files).string());
   ASSERT_EQ(s3.cells.size(), 2u);
   EXPECT_NE(s3.cells[0].key, s3.cells[1].key);
@@ -199,7 +202,8 @@ TEST_F(SuiteTest, CrashAndOverrunBecomeStatusesAndTheSuiteGoesOn) {
 }
 
 TEST_F(SuiteTest, AResultsFileBeingWrittenByAnotherSuiteIsRefused) {
-  const nlohmann::json suite = {{"name", "lock"}, {"experiments", {{{"problems", {"paper-3r"}}, {"methods", {"hs-pinv"}}}}}};
+  const nlohmann::json suite = {{"name", "lock"},
+                                {"experiments", {{{"problems", {"paper-3r"}}, {"methods", {"hs-pinv"}}}}}};
   const Suite s = load_suite(write("l.json", suite).string());
   SuiteRunOptions o;
   o.out = (dir_ / "out.json").string();
@@ -263,7 +267,8 @@ TEST_F(SuiteTest, ResumeSkipsFinishedCellsAndRerunRedoesThem) {
 TEST_F(SuiteTest, ParallelJobsGiveTheSameResultsMarkedNotComparable) {
   const nlohmann::json suite = {
       {"name", "par"},
-      {"experiments", {{{"problems", {"paper-3r", "chain-4-gravity"}}, {"methods", {"hs-pinv", "tma", "weighted-pinv"}}}}}};
+      {"experiments",
+       {{{"problems", {"paper-3r", "chain-4-gravity"}}, {"methods", {"hs-pinv", "tma", "weighted-pinv"}}}}}};
   const Suite s = load_suite(write("p.json", suite).string());
   std::ostringstream log;
   SuiteRunOptions serial;
@@ -284,7 +289,8 @@ TEST_F(SuiteTest, ParallelJobsGiveTheSameResultsMarkedNotComparable) {
 TEST_F(SuiteTest, ShardsMergeIntoTheWholeSuite) {
   const nlohmann::json suite = {
       {"name", "shards"},
-      {"experiments", {{{"problems", {"paper-3r"}}, {"methods", {"hs-pinv", "hs-inertia-pinv", "tma:r=[0.2,0.3,0.4]"}}}}}};
+      {"experiments",
+       {{{"problems", {"paper-3r"}}, {"methods", {"hs-pinv", "hs-inertia-pinv", "tma:r=[0.2,0.3,0.4]"}}}}}};
   const Suite s = load_suite(write("s.json", suite).string());
   std::ostringstream log;
   std::vector<std::string> files;
@@ -323,11 +329,10 @@ TEST_F(SuiteTest, ShardsMergeIntoTheWholeSuite) {
 // The command line: --dry-run lists cells, a finished cell is listed as done, an interrupted suite
 // keeps its finished cells and the same command resumes it.
 TEST_F(SuiteTest, CommandLineDryRunInterruptAndResume) {
-  const nlohmann::json suite = {
-      {"name", "cli"},
-      {"experiments",
-       {{{"problems", {"paper-3r"}}, {"methods", {"hs-pinv"}}},
-        {{"problems", {"long-3r-circles"}}, {"methods", {"ipopt-inf-local"}}}}}};
+  const nlohmann::json suite = {{"name", "cli"},
+                                {"experiments",
+                                 {{{"problems", {"paper-3r"}}, {"methods", {"hs-pinv"}}},
+                                  {{"problems", {"long-3r-circles"}}, {"methods", {"ipopt-inf-local"}}}}}};
   const fs::path sf = write("cli.json", suite), out = dir_ / "out.json";
   const auto dry = testing::rrbench("suite " + sf.string() + " --dry-run --out " + out.string());
   ASSERT_EQ(dry.status, 0) << dry.text;

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "problems/io/problem_file.hpp"
 #include "bench/run/rollout.hpp"
+#include "problems/io/problem_file.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {

@@ -53,8 +53,8 @@ namespace {
 const std::vector<int> kSizes = {3, 7, 16, 32, 64};
 constexpr int kColdStates = 20;
 constexpr int kWarmNodes = 200;
-constexpr double kAgree = 1e-9;      // relative agreement on t required of every solver
-constexpr double kPeerTol = 1e-12;   // the peers' primal and dual feasibility tolerances
+constexpr double kAgree = 1e-9;     // relative agreement on t required of every solver
+constexpr double kPeerTol = 1e-12;  // the peers' primal and dual feasibility tolerances
 constexpr int kRepetitions = 3;
 // Pivots per solve: at n = 64 a cold start takes about n, more than the method's default cap.
 constexpr const char* kLpMaxIterations = "1000";
@@ -67,7 +67,9 @@ const std::vector<std::pair<Mode, std::string>> kModes = {
 struct Case {
   Problem p;
   std::vector<StageData> cold, warm, warm_lp;
-  const std::vector<StageData>& states(Mode m) const { return m == Mode::cold ? cold : m == Mode::warm ? warm : warm_lp; }
+  const std::vector<StageData>& states(Mode m) const {
+    return m == Mode::cold ? cold : m == Mode::warm ? warm : warm_lp;
+  }
 };
 
 double sigma_ratio(const MatrixXd& A) {
@@ -146,7 +148,7 @@ class Solver {
  public:
   virtual ~Solver() = default;
   virtual double solve(const StageData& s, bool warm) = 0;
-  virtual void restart() = 0;  // forget the previous basis: the next warm solve starts from scratch
+  virtual void restart() = 0;       // forget the previous basis: the next warm solve starts from scratch
   virtual long pivots() const = 0;  // since construction
 };
 
@@ -300,11 +302,16 @@ class ClpSolver final : public Solver {
 
 std::unique_ptr<Solver> make_solver(Kind k, const Problem& p) {
   switch (k) {
-    case Kind::lp: return std::make_unique<LpSolver>(p);
-    case Kind::glpk_primal: return std::make_unique<GlpkSolver>(p, false);
-    case Kind::glpk_dual: return std::make_unique<GlpkSolver>(p, true);
-    case Kind::clp_primal: return std::make_unique<ClpSolver>(p, false);
-    case Kind::clp_dual: return std::make_unique<ClpSolver>(p, true);
+    case Kind::lp:
+      return std::make_unique<LpSolver>(p);
+    case Kind::glpk_primal:
+      return std::make_unique<GlpkSolver>(p, false);
+    case Kind::glpk_dual:
+      return std::make_unique<GlpkSolver>(p, true);
+    case Kind::clp_primal:
+      return std::make_unique<ClpSolver>(p, false);
+    case Kind::clp_dual:
+      return std::make_unique<ClpSolver>(p, true);
   }
   return nullptr;
 }
@@ -420,10 +427,18 @@ void collect(const std::vector<benchmark::BenchmarkReporter::Run>& runs) {
     if (r.run_type != benchmark::BenchmarkReporter::Run::RT_Aggregate || r.aggregate_name != "median") continue;
     double unit = 1.0;
     switch (r.time_unit) {
-      case benchmark::kNanosecond: unit = 1.0; break;
-      case benchmark::kMicrosecond: unit = 1e3; break;
-      case benchmark::kMillisecond: unit = 1e6; break;
-      case benchmark::kSecond: unit = 1e9; break;
+      case benchmark::kNanosecond:
+        unit = 1.0;
+        break;
+      case benchmark::kMicrosecond:
+        unit = 1e3;
+        break;
+      case benchmark::kMillisecond:
+        unit = 1e6;
+        break;
+      case benchmark::kSecond:
+        unit = 1e9;
+        break;
     }
     times()[name] = r.GetAdjustedCPUTime() * unit;
   }
@@ -431,15 +446,17 @@ void collect(const std::vector<benchmark::BenchmarkReporter::Run>& runs) {
 
 void print_summary() {
   if (times().empty()) return;
-  std::printf("\n== lp-inf-local against GLPK and CLP (presolve off, tolerances %.0e), CPU us per solve, median of %d ==\n",
-              kPeerTol, kRepetitions);
-  std::printf("  cold: %d random states each from scratch; warm: %d consecutive hs-pinv rollout nodes, each from\n"
-              "  the previous basis; warm-lp: the first %d nodes of lp-inf-local's own rollout (where it lasts\n"
-              "  that long), where the optimal active set changes. Every solver agreed with lp-inf-local to\n"
-              "  %.0e relative on t at every state timed unless marked (a peer marked ! disagreed somewhere and\n"
-              "  is not counted as best unless no peer agreed). Goals: cold ratio <= 0.3, warm ratios <= 0.2,\n"
-              "  lp-inf-local's warm pivots <= 0.3 a solve along a rollout at n = 7.\n",
-              kColdStates, kWarmNodes - 1, kWarmNodes, kAgree);
+  std::printf(
+      "\n== lp-inf-local against GLPK and CLP (presolve off, tolerances %.0e), CPU us per solve, median of %d ==\n",
+      kPeerTol, kRepetitions);
+  std::printf(
+      "  cold: %d random states each from scratch; warm: %d consecutive hs-pinv rollout nodes, each from\n"
+      "  the previous basis; warm-lp: the first %d nodes of lp-inf-local's own rollout (where it lasts\n"
+      "  that long), where the optimal active set changes. Every solver agreed with lp-inf-local to\n"
+      "  %.0e relative on t at every state timed unless marked (a peer marked ! disagreed somewhere and\n"
+      "  is not counted as best unless no peer agreed). Goals: cold ratio <= 0.3, warm ratios <= 0.2,\n"
+      "  lp-inf-local's warm pivots <= 0.3 a solve along a rollout at n = 7.\n",
+      kColdStates, kWarmNodes - 1, kWarmNodes, kAgree);
   std::printf("  %3s %8s %12s %12s %12s %6s %9s %9s  %s\n", "n", "mode", "lp-inf-local", "best peer", "(which)",
               "ratio", "lp pivots", "peer piv", "worst rel. difference in t of each peer");
   bool cold_ok = true, warm_ok = true, agree = true;
@@ -494,9 +511,10 @@ void print_summary() {
       std::printf("  %3d %8s %12.3f %12.3f %12s %6.3f %9.3f %9.3f %s\n", n, mode_name.c_str(), lp, best, who.c_str(),
                   ratio, lpc.pivots, best_pivots, rels.c_str());
     }
-  std::printf("  goals: cold <= 0.3x %s, warm <= 0.2x %s, warm-lp pivots a solve at n = 7: %.3f <= 0.3 %s; agreement %s\n",
-              cold_ok ? "met" : "MISSED", warm_ok ? "met" : "MISSED", pivots7, pivots7 <= 0.3 ? "met" : "MISSED",
-              agree ? "at every state" : "FAILED (see above)");
+  std::printf(
+      "  goals: cold <= 0.3x %s, warm <= 0.2x %s, warm-lp pivots a solve at n = 7: %.3f <= 0.3 %s; agreement %s\n",
+      cold_ok ? "met" : "MISSED", warm_ok ? "met" : "MISSED", pivots7, pivots7 <= 0.3 ? "met" : "MISSED",
+      agree ? "at every state" : "FAILED (see above)");
 }
 
 }  // namespace rrb::lp_peers

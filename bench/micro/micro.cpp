@@ -40,8 +40,8 @@ namespace rrb {
 namespace {
 
 const std::vector<int> kSizes = {3, 4, 8, 16, 32};
-constexpr double kBandR = 0.23;     // TMA's default band half-width
-constexpr double kLatestT = 0.3;    // s, the state is the latest in-band node up to this time
+constexpr double kBandR = 0.23;   // TMA's default band half-width
+constexpr double kLatestT = 0.3;  // s, the state is the latest in-band node up to this time
 
 // A generated problem and the state its benchmarks start from.
 struct Case {
@@ -78,10 +78,13 @@ const Case& case_for(int n) {
 // ---- the model's pieces -----------------------------------------------------------------------
 
 enum class Piece { J, Jdqd, M, h, inverse_dynamics, stage, floor };
-const std::vector<std::pair<Piece, std::string>> kPieces = {
-    {Piece::J, "J"},         {Piece::Jdqd, "Jdot_qdot"}, {Piece::M, "M"},
-    {Piece::h, "h"},         {Piece::inverse_dynamics, "inverse_dynamics"},
-    {Piece::stage, "evaluate_stage"}, {Piece::floor, "floor"}};
+const std::vector<std::pair<Piece, std::string>> kPieces = {{Piece::J, "J"},
+                                                            {Piece::Jdqd, "Jdot_qdot"},
+                                                            {Piece::M, "M"},
+                                                            {Piece::h, "h"},
+                                                            {Piece::inverse_dynamics, "inverse_dynamics"},
+                                                            {Piece::stage, "evaluate_stage"},
+                                                            {Piece::floor, "floor"}};
 
 void bm_piece(benchmark::State& state, Piece piece, int n) {
   const Case& c = case_for(n);
@@ -141,9 +144,19 @@ void bm_piece(benchmark::State& state, Piece piece, int n) {
 class Stepper {
  public:
   Stepper(const Case& c, LocalMethod& m)
-      : c_(c), m_(m), ws_(c.p.robot), s_(c.p.robot), stages_{StageData(c.p.robot), StageData(c.p.robot),
-                                                          StageData(c.p.robot), StageData(c.p.robot)},
-        a1_(dof()), a2_(dof()), a3_(dof()), a4_(dof()), tau_(dof()), tau_stage_(dof()), qs_(dof()), qds_(dof()) {}
+      : c_(c),
+        m_(m),
+        ws_(c.p.robot),
+        s_(c.p.robot),
+        stages_{StageData(c.p.robot), StageData(c.p.robot), StageData(c.p.robot), StageData(c.p.robot)},
+        a1_(dof()),
+        a2_(dof()),
+        a3_(dof()),
+        a4_(dof()),
+        tau_(dof()),
+        tau_stage_(dof()),
+        qs_(dof()),
+        qds_(dof()) {}
 
   // One step as the rollout takes it, without advancing the state; with record, it keeps the four
   // stages' data for method_step(). Returns the first failure.
@@ -268,10 +281,14 @@ class Collector final : public benchmark::ConsoleReporter {
  private:
   static double to_ns(benchmark::TimeUnit u) {
     switch (u) {
-      case benchmark::kNanosecond: return 1.0;
-      case benchmark::kMicrosecond: return 1e3;
-      case benchmark::kMillisecond: return 1e6;
-      case benchmark::kSecond: return 1e9;
+      case benchmark::kNanosecond:
+        return 1.0;
+      case benchmark::kMicrosecond:
+        return 1e3;
+      case benchmark::kMillisecond:
+        return 1e6;
+      case benchmark::kSecond:
+        return 1e9;
     }
     return 1.0;
   }
@@ -338,11 +355,12 @@ void print_summary(const Collector& col) {
 
   const double floor3 = time("dyn", "floor", 3);
   std::printf("\n== Methods at n = 3 against the floor (M, h, J, J_dot q_dot and the LLT of M: %.1f ns) ==\n", floor3);
-  std::printf("  A step is one RK4 step as the rollout times it: four stages, each evaluate_stage and the\n"
-              "  method's evaluate (begin_step before the first). The floor is one stage's least work, so a\n"
-              "  step is compared per stage: step / (4 floor), target <= 3 for hs-pinv, hs-min-torque,\n"
-              "  weighted-pinv and tma (without a modification). \"method\" is begin_step and the four\n"
-              "  evaluate calls alone, on the stages' data evaluated beforehand: the method's own part.\n");
+  std::printf(
+      "  A step is one RK4 step as the rollout times it: four stages, each evaluate_stage and the\n"
+      "  method's evaluate (begin_step before the first). The floor is one stage's least work, so a\n"
+      "  step is compared per stage: step / (4 floor), target <= 3 for hs-pinv, hs-min-torque,\n"
+      "  weighted-pinv and tma (without a modification). \"method\" is begin_step and the four\n"
+      "  evaluate calls alone, on the stages' data evaluated beforehand: the method's own part.\n");
   std::printf("  %-22s %12s %14s %12s %16s\n", "method", "step (ns)", "step/(4 floor)", "method (ns)",
               "method/(4 floor)");
   const std::vector<std::string> targeted = {"hs-pinv", "hs-min-torque", "weighted-pinv", "tma"};
@@ -380,8 +398,9 @@ void register_all() {
       const std::string full = full_name("dyn", name, n);
       keys()[full] = {"dyn", name, n};
       const Piece pc = piece;
-      benchmark::RegisterBenchmark(full.c_str(), [pc, n](benchmark::State& s) { bm_piece(s, pc, n); })
-          ->Unit(benchmark::kNanosecond);
+      benchmark::RegisterBenchmark(full.c_str(), [pc, n](benchmark::State& s) {
+        bm_piece(s, pc, n);
+      })->Unit(benchmark::kNanosecond);
     }
   for (const bool with_model : {true, false})
     for (const auto& info : method_registry().list()) {

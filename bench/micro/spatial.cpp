@@ -18,10 +18,10 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Cholesky>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
@@ -57,8 +57,8 @@ struct Table {
   ~Table() {
     if (ns.empty()) return;
     std::printf("\n== Spatial model against KDL and MuJoCo, CPU ns per call (lowest run) ==\n");
-    std::printf("  %-8s %-17s %10s %10s %10s %10s %12s\n", "arm", "call", "ours", "KDL", "MuJoCo",
-                "KDL/ours", "MuJoCo/ours");
+    std::printf("  %-8s %-17s %10s %10s %10s %10s %12s\n", "arm", "call", "ours", "KDL", "MuJoCo", "KDL/ours",
+                "MuJoCo/ours");
     for (const ArmFiles& a : kArms)
       for (const char* p : kPieces) {
         const auto get = [&](const char* e) {
@@ -87,7 +87,9 @@ struct Engines {
   explicit Engines(const ArmFiles& a)
       : path(std::string(RRB_SOURCE_DIR) + "/" + a.file),
         chain(read_urdf_chain(path, a.base, a.tip, kOffset, Eigen::Vector3d(0, 0, -9.81))),
-        ws(chain), stage(chain.dof()), kdl(testing::kdl_chain(read_text(path), a.base, a.tip, kOffset)),
+        ws(chain),
+        stage(chain.dof()),
+        kdl(testing::kdl_chain(read_text(path), a.base, a.tip, kOffset)),
         n(chain.dof()) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-1.5, 1.5);
@@ -167,9 +169,18 @@ void bm_ours(benchmark::State& state, const std::string& name, int arm, int piec
   Eigen::LLT<Eigen::MatrixXd> llt(e.n);
   timed(state, name, [&] {
     switch (piece) {
-      case 0: inverse_dynamics(e.chain, e.q, e.qd, e.qdd, e.ws, tau); benchmark::DoNotOptimize(tau.data()); break;
-      case 1: mass_matrix(e.chain, e.q, e.ws, M); benchmark::DoNotOptimize(M.data()); break;
-      case 2: jacobian_with_dot(e.chain, e.q, e.qd, e.ws, J, a); benchmark::DoNotOptimize(a.data()); break;
+      case 0:
+        inverse_dynamics(e.chain, e.q, e.qd, e.qdd, e.ws, tau);
+        benchmark::DoNotOptimize(tau.data());
+        break;
+      case 1:
+        mass_matrix(e.chain, e.q, e.ws, M);
+        benchmark::DoNotOptimize(M.data());
+        break;
+      case 2:
+        jacobian_with_dot(e.chain, e.q, e.qd, e.ws, J, a);
+        benchmark::DoNotOptimize(a.data());
+        break;
       default:
         evaluate_stage(e.chain, e.q, e.qd, e.ws, e.stage);
         llt.compute(e.stage.M);
@@ -199,9 +210,16 @@ void bm_kdl(benchmark::State& state, const std::string& name, int arm, int piece
   Eigen::LLT<Eigen::MatrixXd> llt(e.n);
   timed(state, name, [&] {
     switch (piece) {
-      case 0: rne.CartToJnt(q, qd, qdd, f, tau); break;
-      case 1: dyn.JntToMass(q, M); break;
-      case 2: jac.JntToJac(q, J); jacdot.JntToJacDot(qv, a); break;
+      case 0:
+        rne.CartToJnt(q, qd, qdd, f, tau);
+        break;
+      case 1:
+        dyn.JntToMass(q, M);
+        break;
+      case 2:
+        jac.JntToJac(q, J);
+        jacdot.JntToJacDot(qv, a);
+        break;
       default:
         dyn.JntToMass(q, M);
         rne.CartToJnt(q, qd, zero, f, tau);
@@ -238,8 +256,14 @@ void bm_mujoco(benchmark::State& state, const std::string& name, int arm, int pi
         mj_comVel(m, d);
         mj_rne(m, d, 1, out.data());
         break;
-      case 1: mj_crb(m, d); mj_fullM(m, M.data(), d->qM); break;
-      case 2: mj_comVel(m, d); jacobians(); break;
+      case 1:
+        mj_crb(m, d);
+        mj_fullM(m, M.data(), d->qM);
+        break;
+      case 2:
+        mj_comVel(m, d);
+        jacobians();
+        break;
       default:
         mj_crb(m, d);
         mj_factorM(m, d);
@@ -257,11 +281,15 @@ const bool kRegistered = [] {
   for (int arm = 0; arm < 2; ++arm)
     for (int piece = 0; piece < 4; ++piece)
       for (int engine = 0; engine < 3; ++engine) {
-        const std::string name = std::string("spatial/") + kArms[arm].name + "/" + kPieces[piece] + "/" + kEngines[engine];
+        const std::string name =
+            std::string("spatial/") + kArms[arm].name + "/" + kPieces[piece] + "/" + kEngines[engine];
         benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& s) {
-          if (engine == 0) bm_ours(s, name, arm, piece);
-          else if (engine == 1) bm_kdl(s, name, arm, piece);
-          else bm_mujoco(s, name, arm, piece);
+          if (engine == 0)
+            bm_ours(s, name, arm, piece);
+          else if (engine == 1)
+            bm_kdl(s, name, arm, piece);
+          else
+            bm_mujoco(s, name, arm, piece);
         })->Unit(benchmark::kNanosecond);
       }
   return true;

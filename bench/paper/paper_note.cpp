@@ -1,5 +1,5 @@
-#include "problems/io/problem_file.hpp"
 #include "bench/paper/paper_note.hpp"
+#include "problems/io/problem_file.hpp"
 
 #include "bench/paper/paper_values.hpp"
 
@@ -135,7 +135,9 @@ std::string paper_note() {
         break;
       }
     o << "| " << r_text << " | "
-      << (first ? std::to_string(first->data["iterations"].get<int>()) + (first->data["converged"].get<bool>() ? "" : " (not converged)") : "-")
+      << (first ? std::to_string(first->data["iterations"].get<int>()) +
+                      (first->data["converged"].get<bool>() ? "" : " (not converged)")
+                : "-")
       << " | " << (first ? f(first->data["beta_after"].get<double>()) : "-") << " | " << row.steps << " | "
       << f(row.beta, 4) << " |\n";
   }

@@ -41,25 +41,49 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
   std::ostringstream o;
   std::vector<std::string> header = {"problem", "problem_sha256", "dof", "method", "label", "kind", "repeat"};
   for (const auto& k : option_names) header.push_back("option." + k);
-  for (const char* h : {"status", "message", "eps_mean", "eps_max", "beta_mean", "beta_max", "tau_norm_peak",
-                        "path_error_max", "path_error_rms", "steps", "nodes", "limit_violations",
-                        "time_per_step_median_us", "time_per_step_p95_us", "time_per_step_max_us",
-                        "runner_overhead_per_step_us", "setup_s", "time_per_path_s", "time_total_s", "cell_key",
-                        "suite", "cell_index", "program_version", "timing_comparable"})
+  for (const char* h : {"status",
+                        "message",
+                        "eps_mean",
+                        "eps_max",
+                        "beta_mean",
+                        "beta_max",
+                        "tau_norm_peak",
+                        "path_error_max",
+                        "path_error_rms",
+                        "steps",
+                        "nodes",
+                        "limit_violations",
+                        "time_per_step_median_us",
+                        "time_per_step_p95_us",
+                        "time_per_step_max_us",
+                        "runner_overhead_per_step_us",
+                        "setup_s",
+                        "time_per_path_s",
+                        "time_total_s",
+                        "cell_key",
+                        "suite",
+                        "cell_index",
+                        "program_version",
+                        "timing_comparable"})
     header.push_back(h);
   for (const char* p : kProvenance) header.push_back(std::string("provenance.") + p);
   for (std::size_t i = 0; i < header.size(); ++i) o << (i ? "," : "") << csv_field(header[i]);
   o << "\n";
   for (const RunRecord& r : runs) {
-    std::vector<std::string> row = {r.problem, r.problem_sha256, std::to_string(r.dof), r.method, r.label,
-                                    std::string(to_string(r.kind)), std::to_string(r.repeat)};
+    std::vector<std::string> row = {r.problem,
+                                    r.problem_sha256,
+                                    std::to_string(r.dof),
+                                    r.method,
+                                    r.label,
+                                    std::string(to_string(r.kind)),
+                                    std::to_string(r.repeat)};
     for (const auto& k : option_names) row.push_back(r.options.contains(k) ? value_text(r.options[k]) : "");
     row.push_back(std::string(to_string(r.status)));
     row.push_back(r.message);
     const RunSummary& s = r.summary;
     if (r.measured) {
-      for (double v : {s.eps_mean, s.eps_max, s.beta_mean, s.beta_max, s.tau_norm_peak, s.path_error_max,
-                       s.path_error_rms})
+      for (double v :
+           {s.eps_mean, s.eps_max, s.beta_mean, s.beta_max, s.tau_norm_peak, s.path_error_max, s.path_error_rms})
         row.push_back(number(v));
       for (int v : {s.steps, s.nodes, s.limit_violations}) row.push_back(std::to_string(v));
       for (double v : {s.time_per_step.median_us, s.time_per_step.p95_us, s.time_per_step.max_us,
@@ -74,8 +98,7 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
     row.push_back(r.program_version);
     row.push_back(r.timing_comparable ? "true" : "false");
     const nlohmann::json& prov = r.provenance.is_object() ? r.provenance : document_provenance;
-    for (const char* p : kProvenance)
-      row.push_back(prov.is_object() && prov.contains(p) ? value_text(prov[p]) : "");
+    for (const char* p : kProvenance) row.push_back(prov.is_object() && prov.contains(p) ? value_text(prov[p]) : "");
     for (std::size_t i = 0; i < row.size(); ++i) o << (i ? "," : "") << csv_field(row[i]);
     o << "\n";
   }

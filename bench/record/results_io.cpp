@@ -127,9 +127,12 @@ fs::path series_path(const std::string& results_file, const std::string& id) {
 
 std::string_view to_string(RunKind k) {
   switch (k) {
-    case RunKind::local: return "local";
-    case RunKind::whole_path: return "whole_path";
-    case RunKind::unknown: return "unknown";
+    case RunKind::local:
+      return "local";
+    case RunKind::whole_path:
+      return "whole_path";
+    case RunKind::unknown:
+      return "unknown";
   }
   return "unknown";
 }

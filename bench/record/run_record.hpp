@@ -34,11 +34,11 @@ struct RunSummary {
   int steps = 0;                                      // integration steps taken
   int nodes = 0;                                      // nodes measured (steps + 1 for a finished run)
   int limit_violations = 0;                           // nodes where some |tau'| > 1
-  TimingSummary time_per_step;  // method time of one step (begin_step + 4 stages, model included)
-  double runner_overhead_per_step_us = 0.0;  // median rollout time per step outside the method
-  double setup_s = 0.0;                      // method construction and reset
-  double time_per_path_s = 0.0;              // whole path: the solve's wall-clock time
-  double time_total_s = 0.0;                 // the whole rollout or solve, wall clock
+  TimingSummary time_per_step;                        // method time of one step (begin_step + 4 stages, model included)
+  double runner_overhead_per_step_us = 0.0;           // median rollout time per step outside the method
+  double setup_s = 0.0;                               // method construction and reset
+  double time_per_path_s = 0.0;                       // whole path: the solve's wall-clock time
+  double time_total_s = 0.0;                          // the whole rollout or solve, wall clock
 };
 
 enum class RunKind { local, whole_path, unknown };  // unknown: a suite cell that measured nothing
@@ -58,8 +58,8 @@ struct RunRecord {
   // What ran on what.
   std::string problem, problem_sha256;
   int dof = 0;
-  std::string method;                                // registered name
-  std::string label;                                 // as the user wrote it, e.g. "tma:r=0.3"
+  std::string method;  // registered name
+  std::string label;   // as the user wrote it, e.g. "tma:r=0.3"
   RunKind kind = RunKind::local;
   nlohmann::json options = nlohmann::json::object();  // every option value, defaults included
   int repeat = 1;
@@ -71,17 +71,17 @@ struct RunRecord {
   RunSummary summary;
   nlohmann::json counters = nlohmann::json::object();
   EventLog events;
-  Series series;                                 // empty unless recorded (or not loaded)
-  std::string series_id;                         // set when the series is stored beside the results file
-  nlohmann::json start_optimisation;             // null unless --optimise-start
+  Series series;                      // empty unless recorded (or not loaded)
+  std::string series_id;              // set when the series is stored beside the results file
+  nlohmann::json start_optimisation;  // null unless --optimise-start
 
   // Where and how.
-  std::optional<CellInfo> cell;     // set for a run of a suite
-  std::string program_version;      // "VERSION+COMMIT" of the program that ran it
-  nlohmann::json provenance;        // null: the document's
-  double wall_s = 0.0;              // a suite cell's wall-clock time
-  int jobs = 1;                     // cells at once when it ran
-  bool timing_comparable = true;    // false when it ran beside other cells
+  std::optional<CellInfo> cell;   // set for a run of a suite
+  std::string program_version;    // "VERSION+COMMIT" of the program that ran it
+  nlohmann::json provenance;      // null: the document's
+  double wall_s = 0.0;            // a suite cell's wall-clock time
+  int jobs = 1;                   // cells at once when it ran
+  bool timing_comparable = true;  // false when it ran beside other cells
 
   // Only while running (not in the results file).
   bool interrupted = false;          // stopped by RolloutOptions::stop: not a result
@@ -91,12 +91,12 @@ struct RunRecord {
 // A results file: the runs and where the file came from.
 struct ResultsDocument {
   int schema_version = 0;
-  nlohmann::json provenance;                            // of the program that wrote the file
+  nlohmann::json provenance;  // of the program that wrote the file
   std::vector<RunRecord> runs;
-  nlohmann::json suite;                                 // a suite's file: {name, file, sha256, cells, shard}
-  int jobs = 0;                                         // a suite's file: cells at once (0: not recorded)
-  nlohmann::json merged_from;                           // a merged file: each input's name, run count and suite
-  std::size_t duplicates_dropped = 0;                   // a merged file: cells given twice, kept once
+  nlohmann::json suite;                // a suite's file: {name, file, sha256, cells, shard}
+  int jobs = 0;                        // a suite's file: cells at once (0: not recorded)
+  nlohmann::json merged_from;          // a merged file: each input's name, run count and suite
+  std::size_t duplicates_dropped = 0;  // a merged file: cells given twice, kept once
 };
 
 }  // namespace rrb

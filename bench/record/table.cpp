@@ -24,9 +24,9 @@ std::string markdown_table(const std::vector<RunRecord>& runs) {
       continue;
     }
     const RunSummary& s = r.summary;
-    o << cell(s.eps_mean) << " | " << cell(s.beta_mean) << " | " << cell(s.tau_norm_peak) << " | "
-      << s.limit_violations << " | " << cell(s.path_error_max, 3) << " | " << cell(s.time_per_step.median_us, 3)
-      << " | " << cell(s.time_per_step.p95_us, 3) << " | " << cell(s.time_total_s, 3) << " |\n";
+    o << cell(s.eps_mean) << " | " << cell(s.beta_mean) << " | " << cell(s.tau_norm_peak) << " | " << s.limit_violations
+      << " | " << cell(s.path_error_max, 3) << " | " << cell(s.time_per_step.median_us, 3) << " | "
+      << cell(s.time_per_step.p95_us, 3) << " | " << cell(s.time_total_s, 3) << " |\n";
   }
   return o.str();
 }

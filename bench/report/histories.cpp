@@ -117,8 +117,8 @@ void history_figure(Report& rep, const Run& r, std::size_t floored) {
   load.lines = {{file, using_cols(c.t(), c.eps()), "", "eps", line_style(0)},
                 {file, using_cols(c.t(), c.beta()), "", "beta", line_style(1)}};
   if (const std::string mods = write_modifications(rep, r); !mods.empty())
-    load.lines.push_back({mods, "1:3", "", "beta after a modification",
-                          "points pt 7 ps 0.4 lc rgb '" + colour(2) + "'"});
+    load.lines.push_back(
+        {mods, "1:3", "", "beta after a modification", "points pt 7 ps 0.4 lc rgb '" + colour(2) + "'"});
   err.title = "path error" + std::string(floored ? " (" + count(floored, "node") + " at or below " +
                                                        fmt(kPathErrorFloor) + " m drawn there)"
                                                  : "");
@@ -147,8 +147,8 @@ struct Overlay {
 // Panels in the registry's order of families; a family not known here comes after them.
 std::vector<std::string> family_order(const std::vector<const Run*>& runs) {
   std::vector<std::string> order;
-  for (MethodFamily f : {MethodFamily::paper, MethodFamily::hollerbach_suh, MethodFamily::optimisation,
-                         MethodFamily::other})
+  for (MethodFamily f :
+       {MethodFamily::paper, MethodFamily::hollerbach_suh, MethodFamily::optimisation, MethodFamily::other})
     order.emplace_back(to_string(f));
   for (const Run* r : runs)
     if (std::find(order.begin(), order.end(), r->family) == order.end()) order.push_back(r->family);
@@ -201,9 +201,9 @@ void overlay_figure(Report& rep, const std::string& problem, const std::vector<c
   }
   Figure f;
   f.name = rep.unique("overlay-" + slug(problem) + "-" + o.name);
-  const std::string what = o.title + (o.column == &HistoryColumns::path_error && floored
-                                          ? " (zeros drawn at " + fmt(kPathErrorFloor) + " m)"
-                                          : "");
+  const std::string what =
+      o.title +
+      (o.column == &HistoryColumns::path_error && floored ? " (zeros drawn at " + fmt(kPathErrorFloor) + " m)" : "");
   f.title = problem + ": " + what + " by method family";
   f.cols = panels.size() > 1 ? 2 : 1;
   f.rows = f.cols == 1 ? 1 : static_cast<int>((panels.size() + 1) / 2);
@@ -240,8 +240,8 @@ void overlay_figures(Report& rep, const std::string& problem, const std::vector<
        "Above 1 a torque exceeds its limit; growth over time is a method losing control of the load.",
        &HistoryColumns::peak, true},
       {"path-error", "path error", "|f(q) - X_des| (m, log scale)",
-       "Exact methods sit at rounding level; approximate ones show their tracking error.",
-       &HistoryColumns::path_error, true}};
+       "Exact methods sit at rounding level; approximate ones show their tracking error.", &HistoryColumns::path_error,
+       true}};
   for (const Overlay& o : overlays) overlay_figure(rep, problem, runs, o, floored);
 }
 

@@ -23,8 +23,7 @@ namespace {
 // and q N columns of n values each.
 bool consistent(const Series& s, int& joints) {
   const auto n_nodes = static_cast<Eigen::Index>(s.t.size());
-  if (s.t.empty() || s.eps.size() != s.t.size() || s.beta.size() != s.t.size() ||
-      s.path_error.size() != s.t.size())
+  if (s.t.empty() || s.eps.size() != s.t.size() || s.beta.size() != s.t.size() || s.path_error.size() != s.t.size())
     return false;
   if (s.tau_norm.cols() != n_nodes || s.q.cols() != n_nodes || s.tau_norm.rows() == 0 ||
       s.tau_norm.rows() != s.q.rows())
@@ -66,7 +65,8 @@ std::vector<Run> derive_runs(const ResultsDocument& doc) {
       r.time_us = s.time_per_step.median_us;
       r.steps = s.steps;
     }
-    if (rec.cell && rec.cell->time_limit_s > 0) r.time_limit_s = rec.cell->time_limit_s;
+    if (rec.cell && rec.cell->time_limit_s > 0)
+      r.time_limit_s = rec.cell->time_limit_s;
     else if (const auto it = rec.options.find("time_limit_s");
              it != rec.options.end() && it->is_number() && it->get<double>() > 0)
       r.time_limit_s = it->get<double>();

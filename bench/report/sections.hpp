@@ -59,7 +59,7 @@ ProblemList problems_of(const std::vector<Run>& runs);
 std::string fmt(double v, int digits = 4);
 std::string fixed(double v, int digits = 3);
 std::string cell_text(std::string s, std::size_t max = 90);  // one table cell: no bar, no newline
-std::string count(std::size_t n, const std::string& noun);    // "1 problem", "3 problems"
+std::string count(std::size_t n, const std::string& noun);   // "1 problem", "3 problems"
 std::string option_text(const nlohmann::json& v);
 std::string slug(const std::string& s);  // [A-Za-z0-9.-_] only, at most 60 characters
 double median(std::vector<double> v);

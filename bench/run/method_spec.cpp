@@ -35,7 +35,8 @@ MethodSpec parse_method_spec(const std::string& text, const std::string& file, c
     method_registry().make(name, options);
     return {text, name, options};
   } catch (const OptionError& e) {
-    throw InputError(file, pointer, e.expected() + " for option " + e.option() + " of " + text, "\"" + e.found() + "\"");
+    throw InputError(file, pointer, e.expected() + " for option " + e.option() + " of " + text,
+                     "\"" + e.found() + "\"");
   } catch (const UnknownMethodError& e) {
     throw InputError(file, pointer, "a registered method (one of " + e.known() + "; rrbench list)",
                      "\"" + e.name() + "\"");

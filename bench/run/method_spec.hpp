@@ -12,9 +12,9 @@
 namespace rrb {
 
 struct MethodSpec {
-  std::string label;    // as the user wrote it, e.g. "tma:r=0.3"
-  std::string method;   // registered name
-  OptionText options;   // name -> value text
+  std::string label;   // as the user wrote it, e.g. "tma:r=0.3"
+  std::string method;  // registered name
+  OptionText options;  // name -> value text
 };
 
 // Parses and validates `text` (the method is made once, so a bad value fails now, not mid-suite).

@@ -33,8 +33,8 @@ class NodeMeter {
     normalised_torque(p_.robot, tau, tau_norm_);
     return tau_norm_.cwiseAbs().maxCoeff();
   }
-  void add(double t, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd, const VectorXd& tau,
-           const Vector2d& x, const Vector2d& x_des) {
+  void add(double t, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd, const VectorXd& tau, const Vector2d& x,
+           const Vector2d& x_des) {
     RunSummary& sum = rec_.summary;
     const double pk = peak(tau);
     const double eps = load_mean(tau_norm_), beta = load_deviation(tau_norm_);
@@ -101,8 +101,8 @@ std::vector<double> rollout_nodes(const Problem& p) {
   nodes.reserve(static_cast<std::size_t>(steps) + breaks.size() + 1);  // one allocation, whatever the length
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const bool near_break = std::any_of(breaks.begin(), breaks.end(),
-                                        [&](double b) { return std::abs(b - t) < kMerge * dt; });
+    const bool near_break =
+        std::any_of(breaks.begin(), breaks.end(), [&](double b) { return std::abs(b - t) < kMerge * dt; });
     if (!near_break) nodes.push_back(t);
   }
   nodes.insert(nodes.end(), breaks.begin(), breaks.end());
@@ -116,8 +116,8 @@ TimingSummary summarise_times(std::vector<double> us) {
   if (us.empty()) return s;
   std::sort(us.begin(), us.end());
   const auto at = [&](double f) {
-    return us[static_cast<std::size_t>(std::min<double>(static_cast<double>(us.size() - 1),
-                                                        std::floor(f * static_cast<double>(us.size()))))];
+    return us[static_cast<std::size_t>(
+        std::min<double>(static_cast<double>(us.size() - 1), std::floor(f * static_cast<double>(us.size()))))];
   };
   s.median_us = at(0.5);
   s.p95_us = at(0.95);
@@ -169,8 +169,8 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
   };
   // One stage: model, then method. Returns false (after recording the failure) when it fails.
   double method_us = 0.0;
-  auto stage = [&](double t, int piece, const VectorXd& qq, const VectorXd& qqd, VectorXd& acc,
-                   VectorXd& torque, bool first) {
+  auto stage = [&](double t, int piece, const VectorXd& qq, const VectorXd& qqd, VectorXd& acc, VectorXd& torque,
+                   bool first) {
     const auto t0 = Clock::now();
     evaluate_stage(p, t, piece, qq, qqd, ws, s);
     StepResult r;
@@ -182,7 +182,6 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     if (!r.ok()) fail(r, t);
     return r.ok();
   };
-
 
   bool ok = true;
   for (int k = 0; k < steps && ok; ++k) {
@@ -235,8 +234,7 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     if (options.time_limit_s > 0.0 &&
         std::chrono::duration<double>(Clock::now() - run_start).count() > options.time_limit_s) {
       fail(StepResult::failure(Status::time_limit,
-                               "the run's time limit of " + format_number(options.time_limit_s) +
-                                   " s was reached"),
+                               "the run's time limit of " + format_number(options.time_limit_s) + " s was reached"),
            nodes[k + 1]);
       ok = false;
     }

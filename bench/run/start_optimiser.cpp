@@ -1,5 +1,5 @@
-#include "problems/io/problem_file.hpp"
 #include "bench/run/start_optimiser.hpp"
+#include "problems/io/problem_file.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -9,8 +9,8 @@
 #include "problems/io/json_input.hpp"
 #include "problems/load_measures.hpp"
 #include "problems/model/inverse_kinematics.hpp"
-#include "solvers/method.hpp"
 #include "solvers/backends/nlopt_adapter.hpp"
+#include "solvers/method.hpp"
 
 namespace rrb {
 namespace {
@@ -55,7 +55,9 @@ StartResult optimise_start(const Problem& p, const StartSearch& search) {
     throw InputError("command line", "--start-method " + search.method, "a local method (one that runs step by step)",
                      "the whole-path method " + spec.method);
   const int n = p.robot.dof(), d = n - 2;
-  if (d < 1) throw InputError(p.source, "/robot/links", "a redundant arm (n > 2) for --optimise-start", std::to_string(n) + " links");
+  if (d < 1)
+    throw InputError(p.source, "/robot/links", "a redundant arm (n > 2) for --optimise-start",
+                     std::to_string(n) + " links");
   const Vector2d x0 = p.path->eval(0.0).x;
   const double elbow = p.q0[n - 1];
   const double before = objective(p, spec, search.objective);

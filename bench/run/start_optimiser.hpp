@@ -15,7 +15,7 @@ struct StartSearch {
   std::string objective = "beta0";  // beta0: beta of the method's torque at t = 0; peak: max |tau'| of its rollout
   std::string method = "hs-pinv";   // the method whose torque or rollout is measured, NAME[:k=v,...]
   std::string algorithm = "GN_DIRECT_L";  // NLopt global algorithm (deterministic by default)
-  int max_evaluations = 400;        // objective evaluations of the search
+  int max_evaluations = 400;              // objective evaluations of the search
 };
 
 struct StartResult {

@@ -1,5 +1,5 @@
-#include "problems/io/problem_file.hpp"
 #include "bench/suite/suite.hpp"
+#include "problems/io/problem_file.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,9 +9,9 @@
 #include <set>
 #include <sstream>
 
+#include "bench/record/provenance.hpp"
 #include "problems/io/generate.hpp"
 #include "problems/io/json_input.hpp"
-#include "bench/record/provenance.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -54,7 +54,8 @@ std::vector<Problem> read_problem_entry(const JsonField& e, const fs::path& suit
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      e.fail("a catalogue problem (one of " + list + "), \"*\", {\"file\": ...} or {\"generate\": \"chain\", \"n\": N}");
+      e.fail("a catalogue problem (one of " + list +
+             "), \"*\", {\"file\": ...} or {\"generate\": \"chain\", \"n\": N}");
     }
     out.push_back(load_catalogue_problem(name));
     return out;
@@ -113,8 +114,7 @@ bool in_shard(const SuiteCell& c, const Shard& s) { return c.index % s.count == 
 
 Suite load_suite(const std::string& name_or_file) {
   std::string file = name_or_file;
-  const bool is_path = name_or_file.find('/') != std::string::npos ||
-                       fs::path(name_or_file).extension() == ".json";
+  const bool is_path = name_or_file.find('/') != std::string::npos || fs::path(name_or_file).extension() == ".json";
   if (!is_path) {
     const auto names = suite_names();
     if (std::find(names.begin(), names.end(), name_or_file) == names.end()) {
@@ -144,8 +144,7 @@ Suite parse_suite(const nlohmann::json& doc, const std::string& file, const std:
     defaults = read_defaults(*d, defaults);
   }
   const JsonField experiments = root.at("experiments");
-  if (!experiments.json().is_array() || experiments.size() == 0)
-    experiments.fail("a non-empty array of experiments");
+  if (!experiments.json().is_array() || experiments.size() == 0) experiments.fail("a non-empty array of experiments");
 
   const fs::path folder = fs::path(file).parent_path();
   std::set<std::string> keys;

@@ -25,14 +25,14 @@
 namespace rrb {
 
 struct SuiteCell {
-  std::size_t index = 0;     // position in the expanded suite (0-based), stable for sharding
-  std::size_t problem = 0;   // into Suite::problems
-  MethodSpec spec;           // label "tma:r=0.15", method, options as written
-  nlohmann::json options;    // every option value, defaults included (as the method reports them)
+  std::size_t index = 0;    // position in the expanded suite (0-based), stable for sharding
+  std::size_t problem = 0;  // into Suite::problems
+  MethodSpec spec;          // label "tma:r=0.15", method, options as written
+  nlohmann::json options;   // every option value, defaults included (as the method reports them)
   int repeat = 1;
   bool series = false;
-  double time_limit_s = 0;   // wall clock of the whole cell (all repetitions); 0: none
-  std::string key;           // hex SHA-256 of {program version, problem sha256, method, options, repeat, series}
+  double time_limit_s = 0;  // wall clock of the whole cell (all repetitions); 0: none
+  std::string key;          // hex SHA-256 of {program version, problem sha256, method, options, repeat, series}
 };
 
 struct Suite {
@@ -40,7 +40,6 @@ struct Suite {
   std::vector<Problem> problems;
   std::vector<SuiteCell> cells;
 };
-
 
 // Loads NAME (bench/suites/NAME.json: the source tree, then the installed share folder, or
 // RRB_SUITE_DIR) or a path to a suite file. Every problem is loaded and every method spec is
@@ -50,7 +49,6 @@ Suite load_suite(const std::string& name_or_file);
 Suite parse_suite(const nlohmann::json& doc, const std::string& file, const std::string& sha256);
 std::string suite_dir();
 std::vector<std::string> suite_names();
-
 
 // "I/N" (1 <= I <= N): the cells whose index % N == I - 1. Throws InputError on bad text.
 struct Shard {

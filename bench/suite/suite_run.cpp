@@ -11,8 +11,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -38,8 +38,10 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 std::string clock_text(double s) {
   const long t = static_cast<long>(s + 0.5);
   char buf[32];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
   return buf;
 }
 
@@ -172,7 +174,8 @@ struct CellFolder {
   fs::path path;
   CellFolder() {
     std::string t = (fs::temp_directory_path() / "rrbench-cells-XXXXXX").string();
-    if (!mkdtemp(t.data())) throw std::runtime_error("cannot create a temporary folder: " + std::string(std::strerror(errno)));
+    if (!mkdtemp(t.data()))
+      throw std::runtime_error("cannot create a temporary folder: " + std::string(std::strerror(errno)));
     path = t;
   }
   ~CellFolder() {
@@ -195,15 +198,17 @@ SuitePlan plan_suite(const Suite& suite, const SuiteRunOptions& o) {
       const std::string where = "/runs/" + std::to_string(i);
       if (!run.cell) {
         if (o.rerun) continue;
-        throw InputError(o.out, where, "a suite run with cell.key (the file was not written by `rrbench suite`; pass "
-                                       "--rerun to replace it)", "a run without a cell");
+        throw InputError(o.out, where,
+                         "a suite run with cell.key (the file was not written by `rrbench suite`; pass "
+                         "--rerun to replace it)",
+                         "a run without a cell");
       }
       if (run.program_version != program_version()) {
         if (o.rerun) continue;  // replaced: a run of another program version cannot be resumed
-        throw InputError(o.out, where + "/program_version",
-                         "runs of this program, " + program_version() +
-                             " (pass --rerun to replace them, or write to another --out)",
-                         "\"" + run.program_version + "\"");
+        throw InputError(
+            o.out, where + "/program_version",
+            "runs of this program, " + program_version() + " (pass --rerun to replace them, or write to another --out)",
+            "\"" + run.program_version + "\"");
       }
       const std::string key = run.cell->key;
       existing.emplace(key, std::move(run));
@@ -215,8 +220,10 @@ SuitePlan plan_suite(const Suite& suite, const SuiteRunOptions& o) {
     if (!in_shard(c, o.shard)) continue;
     const auto it = existing.find(c.key);
     const bool have = it != existing.end() && !(o.retry_failed && it->second.status != Status::ok);
-    if (have && !o.rerun) plan.done.push_back(&c);
-    else plan.to_run.push_back(&c);
+    if (have && !o.rerun)
+      plan.done.push_back(&c);
+    else
+      plan.to_run.push_back(&c);
   }
   // The file's runs in cell order, then those of cells no longer in the suite (kept, not lost).
   for (const SuiteCell& c : suite.cells)
@@ -296,8 +303,10 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
       log << "[" << finished << "/" << total << "] " << cell_name(suite, *r.cell) << ": " << status
           << (status == "ok" ? "" : " (" + run.message + ")") << ", " << format_number(run.wall_s) << " s\n";
     // The series go beside the results file at once (without --out there is nowhere to keep them).
-    if (!o.out.empty()) store_series(o.out, run);
-    else run.series = Series{};
+    if (!o.out.empty())
+      store_series(o.out, run);
+    else
+      run.series = Series{};
     fresh[r.cell->key] = std::move(run);
     save();  // after every cell: an interruption loses at most the cells in flight
     draw(true);

@@ -14,11 +14,11 @@
 namespace rrb {
 
 struct SuiteRunOptions {
-  std::string out;     // results file, rewritten atomically after every cell; empty: none
-  int jobs = 1;        // cells at once; above 1 the timings are marked not comparable
-  bool rerun = false;  // run cells even when the results file has them
+  std::string out;            // results file, rewritten atomically after every cell; empty: none
+  int jobs = 1;               // cells at once; above 1 the timings are marked not comparable
+  bool rerun = false;         // run cells even when the results file has them
   bool retry_failed = false;  // run again the cells the file has with a status other than ok
-  Shard shard;         // the slice of cells to run
+  Shard shard;                // the slice of cells to run
   bool progress_bar = false;  // redraw one status line (a terminal); otherwise one line per finished cell
   // A cell longer than its limit is killed after this grace (s, at least 1 s): the limit itself is
   // given to the rollout, which stops cleanly and reports what it measured.

@@ -1,5 +1,5 @@
-#include "problems/io/problem_file.hpp"
 #include "problems/io/generate.hpp"
+#include "problems/io/problem_file.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -10,15 +10,15 @@
 namespace rrb {
 namespace {
 
-constexpr double kReach = 2.0;          // m, total length of the arm
-constexpr double kMass = 10.0;          // kg, total mass
-constexpr double kLengthTaper = 0.5;    // last link length / first
-constexpr double kMassTaper = 1.0 / 6;  // last link mass / first
+constexpr double kReach = 2.0;                                  // m, total length of the arm
+constexpr double kMass = 10.0;                                  // kg, total mass
+constexpr double kLengthTaper = 0.5;                            // last link length / first
+constexpr double kMassTaper = 1.0 / 6;                          // last link mass / first
 constexpr double kFirstAngleDeg = 80.0, kLastAngleDeg = -60.0;  // absolute angles of the start curl
-constexpr double kLimitFactor = 1.5;    // torque limit / static torque at the start
-constexpr double kRadius = 0.2;         // m, of the circle
-constexpr double kDuration = 3.0, kDt = 0.001;  // s
-constexpr double kGravity = 9.81;       // m/s^2, along -y
+constexpr double kLimitFactor = 1.5;                            // torque limit / static torque at the start
+constexpr double kRadius = 0.2;                                 // m, of the circle
+constexpr double kDuration = 3.0, kDt = 0.001;                  // s
+constexpr double kGravity = 9.81;                               // m/s^2, along -y
 
 // v rounded to 3 significant digits.
 double round3(double v) {
@@ -54,7 +54,7 @@ nlohmann::json generate_chain_json(int n) {
     Link l;
     l.mass = mass[k];
     l.length = length[k];
-    l.com = 0.5 * l.length;                       // uniform rod
+    l.com = 0.5 * l.length;  // uniform rod
     l.inertia = l.mass * l.length * l.length / 12.0;
     chain.links.push_back(l);
     links.push_back({{"mass", l.mass}, {"length", l.length}, {"com", l.com}, {"inertia", l.inertia}});
@@ -86,8 +86,11 @@ nlohmann::json generate_chain_json(int n) {
   j["name"] = name;
   const std::string links_text = std::to_string(n);
   j["description"] =
-      "Generated " + links_text + "-link chain in a vertical plane (gravity -9.81 m/s^2 along y): one 2 m, "
-      "10 kg arm cut into " + links_text + " uniform rods tapering geometrically (last link half the first's "
+      "Generated " + links_text +
+      "-link chain in a vertical plane (gravity -9.81 m/s^2 along y): one 2 m, "
+      "10 kg arm cut into " +
+      links_text +
+      " uniform rods tapering geometrically (last link half the first's "
       "length, a sixth of its mass). Start at rest, curled with the links' absolute angles evenly from 80 to "
       "-60 deg; torque limits 1.5 times the static gravity torque there (3 significant digits). One revolution "
       "of a 0.2 m circle through the start point, centred towards the base, quintic time law over 3 s.";
@@ -95,12 +98,9 @@ nlohmann::json generate_chain_json(int n) {
                 {"gravity", {chain.gravity.x(), chain.gravity.y()}},
                 {"links", links},
                 {"tau_max", tau_max}};
-  j["path"] = {{"type", "circle"},
-               {"centre", {centre.x(), centre.y()}},
-               {"radius", kRadius},
-               {"start_angle", start_angle},
-               {"revolutions", 1},
-               {"law", "quintic"}};
+  j["path"] = {{"type", "circle"},  {"centre", {centre.x(), centre.y()}},
+               {"radius", kRadius}, {"start_angle", start_angle},
+               {"revolutions", 1},  {"law", "quintic"}};
   j["initial"] = {{"q", std::vector<double>(q0.data(), q0.data() + n)}, {"qd", std::vector<double>(n, 0.0)}};
   j["duration"] = kDuration;
   j["dt"] = kDt;

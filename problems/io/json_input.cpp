@@ -16,9 +16,12 @@ namespace rrb {
 std::string printable(const std::string& text) {
   std::string r;
   for (unsigned char c : text) {
-    if (c == '\n') r += "\\n";
-    else if (c == '\r') r += "\\r";
-    else if (c == '\t') r += "\\t";
+    if (c == '\n')
+      r += "\\n";
+    else if (c == '\r')
+      r += "\\r";
+    else if (c == '\t')
+      r += "\\t";
     else if (c < 0x20 || c == 0x7f) {
       static const char* hex = "0123456789abcdef";
       r += "\\x";
@@ -31,8 +34,7 @@ std::string printable(const std::string& text) {
   return r;
 }
 
-InputError::InputError(std::string file, std::string pointer, std::string expected,
-                       std::string found)
+InputError::InputError(std::string file, std::string pointer, std::string expected, std::string found)
     : std::runtime_error(printable(file) + ": " + (pointer.empty() ? std::string("(document)") : printable(pointer)) +
                          ": expected " + printable(expected) + ", found " + printable(found)),
       file_(std::move(file)),
@@ -68,9 +70,12 @@ std::size_t nesting_depth(const std::string& text) {
   bool in_string = false, escaped = false;
   for (char c : text) {
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -96,8 +101,10 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file)
   std::string duplicate;
   const auto check = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
-    if (event == E::object_start) keys.emplace_back();
-    else if (event == E::object_end && !keys.empty()) keys.pop_back();
+    if (event == E::object_start)
+      keys.emplace_back();
+    else if (event == E::object_end && !keys.empty())
+      keys.pop_back();
     else if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second &&
              duplicate.empty())
       duplicate = parsed.get<std::string>();
@@ -127,8 +134,10 @@ nlohmann::json read_json_file(const std::string& file) { return parse_json_text(
 
 std::string describe_json(const nlohmann::json& v) {
   switch (v.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::boolean: return std::string("the boolean ") + (v.get<bool>() ? "true" : "false");
+    case nlohmann::json::value_t::null:
+      return "null";
+    case nlohmann::json::value_t::boolean:
+      return std::string("the boolean ") + (v.get<bool>() ? "true" : "false");
     case nlohmann::json::value_t::string: {
       std::string s = v.get<std::string>();
       if (s.size() > 40) s = s.substr(0, 40) + "...";
@@ -136,10 +145,14 @@ std::string describe_json(const nlohmann::json& v) {
     }
     case nlohmann::json::value_t::number_integer:
     case nlohmann::json::value_t::number_unsigned:
-    case nlohmann::json::value_t::number_float: return "the number " + v.dump();
-    case nlohmann::json::value_t::array: return "an array of " + std::to_string(v.size());
-    case nlohmann::json::value_t::object: return "an object";
-    default: return "a value of another type";
+    case nlohmann::json::value_t::number_float:
+      return "the number " + v.dump();
+    case nlohmann::json::value_t::array:
+      return "an array of " + std::to_string(v.size());
+    case nlohmann::json::value_t::object:
+      return "an object";
+    default:
+      return "a value of another type";
   }
 }
 
@@ -151,9 +164,12 @@ namespace {
 std::string escape(const std::string& key) {
   std::string r;
   for (char ch : key) {
-    if (ch == '~') r += "~0";
-    else if (ch == '/') r += "~1";
-    else r += ch;
+    if (ch == '~')
+      r += "~0";
+    else if (ch == '/')
+      r += "~1";
+    else
+      r += ch;
   }
   return r;
 }
@@ -164,8 +180,7 @@ bool JsonField::has(const char* key) const { return value_->is_object() && value
 JsonField JsonField::at(const char* key) const {
   if (!value_->is_object()) fail("an object");
   const auto it = value_->find(key);
-  if (it == value_->end())
-    throw InputError(file_, pointer_ + "/" + escape(key), "this required field", "nothing");
+  if (it == value_->end()) throw InputError(file_, pointer_ + "/" + escape(key), "this required field", "nothing");
   return {*it, file_, pointer_ + "/" + escape(key)};
 }
 
@@ -195,8 +210,7 @@ void JsonField::only_keys(std::initializer_list<const char*> allowed) const {
     if (!ok) {
       std::string list;
       for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      throw InputError(file_, pointer_ + "/" + escape(key), "one of the fields " + list,
-                       "an unknown field");
+      throw InputError(file_, pointer_ + "/" + escape(key), "one of the fields " + list, "an unknown field");
     }
   }
 }
@@ -224,8 +238,7 @@ int JsonField::integer(int min, int max) const {
   if (!value_->is_number_integer() && !value_->is_number_unsigned())
     fail("an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
   const auto v = value_->get<long long>();
-  if (v < min || v > max)
-    fail("an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  if (v < min || v > max) fail("an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
   return static_cast<int>(v);
 }
 

@@ -50,16 +50,16 @@ class JsonField {
   const std::string& pointer() const { return pointer_; }
 
   bool has(const char* key) const;
-  JsonField at(const char* key) const;                    // required member of an object
+  JsonField at(const char* key) const;                   // required member of an object
   std::optional<JsonField> find(const char* key) const;  // optional member
   JsonField at(std::size_t index) const;                 // element of an array
   std::size_t size() const;                              // array length (the value must be an array)
   // Rejects members other than `allowed`, so a misspelt field is not silently ignored.
   void only_keys(std::initializer_list<const char*> allowed) const;
 
-  double number() const;             // finite number
-  double positive() const;           // finite, > 0
-  double non_negative() const;       // finite, >= 0
+  double number() const;        // finite number
+  double positive() const;      // finite, > 0
+  double non_negative() const;  // finite, >= 0
   int integer(int min, int max) const;
   bool boolean() const;
   std::string string() const;

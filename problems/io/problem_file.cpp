@@ -15,7 +15,7 @@
 namespace rrb {
 namespace {
 
-constexpr double kTimeTolerance = 1e-9;      // s, for matching segment ends and durations
+constexpr double kTimeTolerance = 1e-9;        // s, for matching segment ends and durations
 constexpr double kContinuityTolerance = 1e-6;  // m and m/s, position and velocity at segment joins
 
 std::string fmt(double v) { return format_number(v, 10); }
@@ -24,8 +24,7 @@ std::string fmt(const Eigen::Vector2d& v) { return "(" + fmt(v.x()) + ", " + fmt
 
 PlanarChain parse_robot(const JsonField& r) {
   r.only_keys({"type", "gravity", "links", "tau_max", "tau_min", "note"});
-  if (const std::string type = r.at("type").string(); type != "planar-chain")
-    r.at("type").fail("\"planar-chain\"");
+  if (const std::string type = r.at("type").string(); type != "planar-chain") r.at("type").fail("\"planar-chain\"");
   PlanarChain c;
   if (const auto g = r.find("gravity")) c.gravity = g->vector(2);
   const JsonField links = r.at("links");
@@ -80,12 +79,11 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
     for (std::size_t k = 0; k < segs.size(); ++k) {
       const JsonField s = segs.at(k);
       s.only_keys({"t0", "t1", "x", "y"});
-      PiecewisePolynomialPath::Segment seg{s.at("t0").number(), s.at("t1").number(),
-                                           s.at("x").numbers(), s.at("y").numbers()};
+      PiecewisePolynomialPath::Segment seg{s.at("t0").number(), s.at("t1").number(), s.at("x").numbers(),
+                                           s.at("y").numbers()};
       if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
       if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
-        s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) +
-                            " (segments must be contiguous)",
+        s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) + " (segments must be contiguous)",
                         fmt(seg.t0));
       v.push_back(std::move(seg));
     }
@@ -94,11 +92,9 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
       const PiecewisePolynomialPath one({v[k - 1]}), two({v[k]});
       const PathPoint a = one.eval(v[k].t0, 0), b = two.eval(v[k].t0, 0);
       if ((a.x - b.x).norm() > kContinuityTolerance)
-        segs.at(k).fail("a position at t0 equal to the previous segment's end " + fmt(a.x),
-                        fmt(b.x));
+        segs.at(k).fail("a position at t0 equal to the previous segment's end " + fmt(a.x), fmt(b.x));
       if ((a.xd - b.xd).norm() > kContinuityTolerance)
-        segs.at(k).fail("a velocity at t0 equal to the previous segment's end " + fmt(a.xd),
-                        fmt(b.xd));
+        segs.at(k).fail("a velocity at t0 equal to the previous segment's end " + fmt(a.xd), fmt(b.xd));
     }
     return std::make_shared<PiecewisePolynomialPath>(std::move(v));
   }
@@ -106,12 +102,11 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
     p.only_keys({"type", "start", "end", "law", "t0", "t1", "note"});
     const auto [t0, t1] = parse_span(p, duration);
     const TimeLaw law = p.has("law") ? parse_time_law(p.at("law")) : TimeLaw::quintic;
-    return std::make_shared<StraightLinePath>(p.at("start").vector(2), p.at("end").vector(2), law,
-                                              t0, t1);
+    return std::make_shared<StraightLinePath>(p.at("start").vector(2), p.at("end").vector(2), law, t0, t1);
   }
   if (type == "circle") {
-    p.only_keys({"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0",
-                 "t1", "note"});
+    p.only_keys(
+        {"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0", "t1", "note"});
     const auto [t0, t1] = parse_span(p, duration);
     double a0 = 0.0;
     if (p.has("start_angle_deg") && p.has("start_angle"))
@@ -121,8 +116,10 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
     TimeLaw law = TimeLaw::quintic;
     if (const auto l = p.find("law")) {
       const std::string s = l->string();
-      if (s == "constant") law = TimeLaw::constant;
-      else if (s != "quintic") l->fail("\"quintic\" or \"constant\"");
+      if (s == "constant")
+        law = TimeLaw::constant;
+      else if (s != "quintic")
+        l->fail("\"quintic\" or \"constant\"");
     }
     return std::make_shared<CirclePath>(p.at("centre").vector(2), p.at("radius").positive(), a0,
                                         p.at("revolutions").number(), t0, t1, law);
@@ -178,16 +175,14 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
 
   pb.duration = root.at("duration").positive();
   pb.dt = root.at("dt").positive();
-  if (pb.dt > pb.duration)
-    root.at("dt").fail("a step no longer than the duration " + fmt(pb.duration), fmt(pb.dt));
+  if (pb.dt > pb.duration) root.at("dt").fail("a step no longer than the duration " + fmt(pb.duration), fmt(pb.dt));
 
   const JsonField path_field = root.at("path");
   pb.path = parse_path(path_field, pb.duration);
   if (std::abs(pb.path->start_time()) > kTimeTolerance)
     path_field.fail("a path starting at t = 0", "a start at t = " + fmt(pb.path->start_time()));
   if (pb.path->end_time() < pb.duration - kTimeTolerance)
-    path_field.fail("a path covering the duration " + fmt(pb.duration),
-                    "an end at t = " + fmt(pb.path->end_time()));
+    path_field.fail("a path covering the duration " + fmt(pb.duration), "an end at t = " + fmt(pb.path->end_time()));
 
   const JsonField init = root.at("initial");
   init.only_keys({"q", "q_deg", "qd"});
@@ -206,13 +201,11 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   const PathPoint p0 = pb.path->eval(0.0);
   if ((x0 - p0.x).norm() > kStartTolerance)
     init.at(init.has("q") ? "q" : "q_deg")
-        .fail("a configuration with f(q0) = X_des(0) = " + fmt(p0.x) + " (to 1e-6 m)",
-              "f(q0) = " + fmt(x0));
+        .fail("a configuration with f(q0) = X_des(0) = " + fmt(p0.x) + " (to 1e-6 m)", "f(q0) = " + fmt(x0));
   const Vector2d v0 = J * pb.qd0;
   if ((v0 - p0.xd).norm() > kStartTolerance)
     (init.has("qd") ? init.at("qd") : init)
-        .fail("joint rates with J qd0 = X_dot_des(0) = " + fmt(p0.xd) + " (to 1e-6 m/s)",
-              "J qd0 = " + fmt(v0));
+        .fail("joint rates with J qd0 = X_dot_des(0) = " + fmt(p0.xd) + " (to 1e-6 m/s)", "J qd0 = " + fmt(v0));
   return pb;
 }
 
@@ -241,8 +234,7 @@ Problem load_catalogue_problem(const std::string& name) {
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw InputError("catalogue " + catalogue_dir(), "", "a problem name (one of " + list + ")",
-                     "\"" + name + "\"");
+    throw InputError("catalogue " + catalogue_dir(), "", "a problem name (one of " + list + ")", "\"" + name + "\"");
   }
   return read_problem_file((std::filesystem::path(catalogue_dir()) / (name + ".json")).string());
 }

@@ -16,10 +16,26 @@ struct Dual {
   Dual() = default;
   Dual(double value, double derivative = 0.0) : v(value), d(derivative) {}  // NOLINT: implicit
 
-  Dual& operator+=(const Dual& o) { v += o.v; d += o.d; return *this; }
-  Dual& operator-=(const Dual& o) { v -= o.v; d -= o.d; return *this; }
-  Dual& operator*=(const Dual& o) { d = d * o.v + v * o.d; v *= o.v; return *this; }
-  Dual& operator/=(const Dual& o) { d = (d * o.v - v * o.d) / (o.v * o.v); v /= o.v; return *this; }
+  Dual& operator+=(const Dual& o) {
+    v += o.v;
+    d += o.d;
+    return *this;
+  }
+  Dual& operator-=(const Dual& o) {
+    v -= o.v;
+    d -= o.d;
+    return *this;
+  }
+  Dual& operator*=(const Dual& o) {
+    d = d * o.v + v * o.d;
+    v *= o.v;
+    return *this;
+  }
+  Dual& operator/=(const Dual& o) {
+    d = (d * o.v - v * o.d) / (o.v * o.v);
+    v /= o.v;
+    return *this;
+  }
 };
 
 inline Dual operator+(Dual a, const Dual& b) { return a += b; }
@@ -82,7 +98,14 @@ struct NumTraits<rrb::Dual> : NumTraits<double> {
   using NonInteger = rrb::Dual;
   using Nested = rrb::Dual;
   using Literal = rrb::Dual;
-  enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 1, ReadCost = 2,
-         AddCost = 2, MulCost = 3 };
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 2,
+    AddCost = 2,
+    MulCost = 3
+  };
 };
 }  // namespace Eigen

@@ -23,8 +23,8 @@ bool project_to_point(const PlanarChain& c, const Vector2d& x_des, VectorXd& q, 
   return (x_des - x).norm() < 1e-10;
 }
 
-bool complete_last_two(const PlanarChain& c, const Ref<const VectorXd>& first, const Vector2d& x,
-                       double elbow, VectorXd& q) {
+bool complete_last_two(const PlanarChain& c, const Ref<const VectorXd>& first, const Vector2d& x, double elbow,
+                       VectorXd& q) {
   const int n = c.dof(), d = n - 2;
   q.resize(n);
   double phi = 0.0;
@@ -45,8 +45,7 @@ bool complete_last_two(const PlanarChain& c, const Ref<const VectorXd>& first, c
   return true;
 }
 
-VectorXd min_norm_rates(const PlanarChain& c, const Ref<const VectorXd>& q, const Vector2d& xd,
-                        ChainWorkspace& ws) {
+VectorXd min_norm_rates(const PlanarChain& c, const Ref<const VectorXd>& q, const Vector2d& xd, ChainWorkspace& ws) {
   Matrix2Xd J(2, c.dof());
   jacobian(c, q, ws, J);
   const Eigen::Matrix2d JJt = J * J.transpose();

@@ -14,11 +14,10 @@ bool project_to_point(const PlanarChain& c, const Vector2d& x_des, VectorXd& q, 
 // q from its first n - 2 angles `first`: the last two joints are solved in closed form to put the
 // tip on x (the elbow angle q_(n-1) takes the sign of `elbow`). False if the last two links cannot
 // reach x. q is resized to n.
-bool complete_last_two(const PlanarChain& c, const Ref<const VectorXd>& first, const Vector2d& x,
-                       double elbow, VectorXd& q);
+bool complete_last_two(const PlanarChain& c, const Ref<const VectorXd>& first, const Vector2d& x, double elbow,
+                       VectorXd& q);
 
 // The minimum-norm joint rates for the task velocity xd at q: q_dot = J^T (J J^T)^-1 xd.
-VectorXd min_norm_rates(const PlanarChain& c, const Ref<const VectorXd>& q, const Vector2d& xd,
-                        ChainWorkspace& ws);
+VectorXd min_norm_rates(const PlanarChain& c, const Ref<const VectorXd>& q, const Vector2d& xd, ChainWorkspace& ws);
 
 }  // namespace rrb

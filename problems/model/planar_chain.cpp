@@ -39,8 +39,7 @@ Vector2d end_effector(const PlanarChain& c, const Ref<const VectorXd>& q, ChainW
   return ws.p.col(c.dof());
 }
 
-void jacobian(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws,
-              Ref<Matrix2Xd> J, Vector2d* x) {
+void jacobian(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws, Ref<Matrix2Xd> J, Vector2d* x) {
   absolute_angles(c, q, ws);
   const int n = c.dof();
   const Vector2d tip = ws.p.col(n);
@@ -49,8 +48,8 @@ void jacobian(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace
   if (x) *x = tip;
 }
 
-Vector2d jacobian_dot_times_qd(const PlanarChain& c, const Ref<const VectorXd>& q,
-                               const Ref<const VectorXd>& qd, ChainWorkspace& /*ws*/) {
+Vector2d jacobian_dot_times_qd(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                               ChainWorkspace& /*ws*/) {
   // Tip acceleration with q_ddot = 0: only the centripetal terms -l_i omega_i^2 u_i remain.
   Vector2d a = Vector2d::Zero();
   double phi = 0.0, omega = 0.0;
@@ -62,8 +61,7 @@ Vector2d jacobian_dot_times_qd(const PlanarChain& c, const Ref<const VectorXd>& 
   return a;
 }
 
-void mass_matrix(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws,
-                 Ref<MatrixXd> M) {
+void mass_matrix(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws, Ref<MatrixXd> M) {
   absolute_angles(c, q, ws);
   const int n = c.dof();
   // Spatial vectors [omega, v_x, v_y] of the body point at the world origin. Joint i turns about
@@ -93,9 +91,8 @@ void mass_matrix(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorksp
   }
 }
 
-void inverse_dynamics(const PlanarChain& c, const Ref<const VectorXd>& q,
-                      const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,
-                      ChainWorkspace& ws, Ref<VectorXd> tau) {
+void inverse_dynamics(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                      const Ref<const VectorXd>& qdd, ChainWorkspace& ws, Ref<VectorXd> tau) {
   const int n = c.dof();
   absolute_angles(c, q, ws);
   // Forward pass. The base accelerates at -g, which puts gravity into every link's inertial force.
@@ -107,8 +104,7 @@ void inverse_dynamics(const PlanarChain& c, const Ref<const VectorXd>& q,
     ws.omega[i] = omega;
     ws.alpha[i] = alpha;
     const Vector2d u(std::cos(ws.phi[i]), std::sin(ws.phi[i]));
-    ws.acc_joint.col(i + 1) =
-        ws.acc_joint.col(i) + c.links[i].length * (alpha * perp(u) - omega * omega * u);
+    ws.acc_joint.col(i + 1) = ws.acc_joint.col(i) + c.links[i].length * (alpha * perp(u) - omega * omega * u);
   }
   // Backward pass: force and moment that link i-1 exerts on link i, from Newton and Euler about
   // the centre of mass of link i.
@@ -117,24 +113,23 @@ void inverse_dynamics(const PlanarChain& c, const Ref<const VectorXd>& q,
   for (int i = n - 1; i >= 0; --i) {
     const Link& L = c.links[i];
     const Vector2d u(std::cos(ws.phi[i]), std::sin(ws.phi[i]));
-    const Vector2d a_com =
-        ws.acc_joint.col(i) + L.com * (ws.alpha[i] * perp(u) - ws.omega[i] * ws.omega[i] * u);
+    const Vector2d a_com = ws.acc_joint.col(i) + L.com * (ws.alpha[i] * perp(u) - ws.omega[i] * ws.omega[i] * u);
     const Vector2d f_next = ws.force.col(i + 1);
     const Vector2d f = L.mass * a_com + f_next;
     ws.force.col(i) = f;
-    ws.moment[i] = ws.moment[i + 1] + L.inertia * ws.alpha[i] + cross(L.com * u, f) +
-                   cross((L.length - L.com) * u, f_next);
+    ws.moment[i] =
+        ws.moment[i + 1] + L.inertia * ws.alpha[i] + cross(L.com * u, f) + cross((L.length - L.com) * u, f_next);
     tau[i] = ws.moment[i];
   }
 }
 
-void bias_forces(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                 ChainWorkspace& ws, Ref<VectorXd> h) {
+void bias_forces(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd, ChainWorkspace& ws,
+                 Ref<VectorXd> h) {
   inverse_dynamics(c, q, qd, ws.zero, ws, h);
 }
 
-double kinetic_energy(const PlanarChain& c, const Ref<const VectorXd>& q,
-                      const Ref<const VectorXd>& qd, ChainWorkspace& ws) {
+double kinetic_energy(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                      ChainWorkspace& ws) {
   absolute_angles(c, q, ws);
   double T = 0.0, omega = 0.0;
   Vector2d v_joint = Vector2d::Zero();
@@ -161,8 +156,7 @@ double potential_energy(const PlanarChain& c, const Ref<const VectorXd>& q, Chai
 }
 
 void normalised_torque(const PlanarChain& c, const Ref<const VectorXd>& tau, Ref<VectorXd> out) {
-  for (int i = 0; i < c.dof(); ++i)
-    out[i] = tau[i] >= 0.0 ? tau[i] / c.tau_max[i] : tau[i] / -c.tau_min[i];
+  for (int i = 0; i < c.dof(); ++i) out[i] = tau[i] >= 0.0 ? tau[i] / c.tau_max[i] : tau[i] / -c.tau_min[i];
 }
 
 }  // namespace rrb

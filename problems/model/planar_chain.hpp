@@ -39,11 +39,11 @@ struct PlanarChain {
 // Pre-sized buffers for one chain. Create once, reuse in every call.
 struct ChainWorkspace {
   explicit ChainWorkspace(const PlanarChain& chain);
-  VectorXd phi, omega, alpha;  // absolute angle, rate and acceleration of each link (n)
-  Matrix2Xd p;                 // joint positions (2 x n+1), column n is the end effector
-  Matrix2Xd acc_joint;         // joint accelerations (2 x n+1)
-  Matrix2Xd force;             // force from link i-1 on link i (2 x n+1), column n is zero
-  VectorXd moment;             // moment from link i-1 on link i (n+1)
+  VectorXd phi, omega, alpha;                          // absolute angle, rate and acceleration of each link (n)
+  Matrix2Xd p;                                         // joint positions (2 x n+1), column n is the end effector
+  Matrix2Xd acc_joint;                                 // joint accelerations (2 x n+1)
+  Matrix2Xd force;                                     // force from link i-1 on link i (2 x n+1), column n is zero
+  VectorXd moment;                                     // moment from link i-1 on link i (n+1)
   Eigen::Matrix<double, 3, Eigen::Dynamic> spatial_s;  // joint motion subspaces (3 x n)
   std::vector<Eigen::Matrix3d> composite;              // composite inertias about the origin
   VectorXd zero;                                       // n zeros: q_ddot of the bias forces
@@ -53,30 +53,28 @@ struct ChainWorkspace {
 Vector2d end_effector(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws);
 
 // Jacobian J (2 x n) with J q_dot = X_dot; also returns f(q) through `x` when not null.
-void jacobian(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws,
-              Ref<Matrix2Xd> J, Vector2d* x = nullptr);
+void jacobian(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws, Ref<Matrix2Xd> J,
+              Vector2d* x = nullptr);
 
 // J_dot q_dot (2): end-effector acceleration when q_ddot = 0.
-Vector2d jacobian_dot_times_qd(const PlanarChain& c, const Ref<const VectorXd>& q,
-                               const Ref<const VectorXd>& qd, ChainWorkspace& ws);
+Vector2d jacobian_dot_times_qd(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                               ChainWorkspace& ws);
 
 // Joint-space inertia M(q) (n x n) by the composite-rigid-body algorithm, every quantity expressed
 // at the world origin so that no spatial transforms are needed.
-void mass_matrix(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws,
-                 Ref<MatrixXd> M);
+void mass_matrix(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws, Ref<MatrixXd> M);
 
 // Recursive Newton-Euler: tau = M(q) q_ddot + h(q, q_dot) (n), gravity included.
-void inverse_dynamics(const PlanarChain& c, const Ref<const VectorXd>& q,
-                      const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,
-                      ChainWorkspace& ws, Ref<VectorXd> tau);
+void inverse_dynamics(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                      const Ref<const VectorXd>& qdd, ChainWorkspace& ws, Ref<VectorXd> tau);
 
 // h(q, q_dot) (n): Coriolis, centrifugal and gravity terms (Newton-Euler with q_ddot = 0).
-void bias_forces(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                 ChainWorkspace& ws, Ref<VectorXd> h);
+void bias_forces(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd, ChainWorkspace& ws,
+                 Ref<VectorXd> h);
 
 // Kinetic and potential energy (for invariants in tests and diagnostics).
-double kinetic_energy(const PlanarChain& c, const Ref<const VectorXd>& q,
-                      const Ref<const VectorXd>& qd, ChainWorkspace& ws);
+double kinetic_energy(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                      ChainWorkspace& ws);
 double potential_energy(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws);
 
 // Normalised torque tau'_i = tau_i / tau_max_i for tau_i >= 0, tau_i / |tau_min_i| otherwise.

@@ -14,8 +14,7 @@ namespace rrb {
 // Buffers of the templated recursion, sized once.
 template <class S>
 struct NeBuffers {
-  explicit NeBuffers(int n)
-      : q(n), qd(n), qdd(n), tau(n), c(n), s(n), omega(n), alpha(n), ax(n + 1), ay(n + 1) {}
+  explicit NeBuffers(int n) : q(n), qd(n), qdd(n), tau(n), c(n), s(n), omega(n), alpha(n), ax(n + 1), ay(n + 1) {}
   std::vector<S> q, qd, qdd, tau, c, s, omega, alpha, ax, ay;
 };
 
@@ -75,8 +74,7 @@ void jacobian_transpose_times(const PlanarChain& ch, const std::vector<S>& q, co
     px[i + 1] = px[i] + ch.links[i].length * cos(phi);
     py[i + 1] = py[i] + ch.links[i].length * sin(phi);
   }
-  for (int j = 0; j < n; ++j)
-    out[j] = lambda.x() * (-(py[n] - py[j])) + lambda.y() * (px[n] - px[j]);
+  for (int j = 0; j < n; ++j) out[j] = lambda.x() * (-(py[n] - py[j])) + lambda.y() * (px[n] - px[j]);
 }
 
 // Buffers of jacobian_transpose_times, sized once.

@@ -67,56 +67,52 @@ void crba(const SpatialChain& c, SpatialWorkspace& ws, Ref<MatrixXd> M) {
 
 }  // namespace
 
-void tip_pose(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws,
-              Vector3d& x, Matrix3d& R) {
+void tip_pose(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws, Vector3d& x, Matrix3d& R) {
   spatial_kinematics(c, q, ws);
   x = ws.p_tip;
   R = ws.R_tip;
 }
 
-void spatial_jacobian(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws,
-                      Ref<Matrix6Xd> J, Vector3d* x, Matrix3d* R) {
+void spatial_jacobian(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws, Ref<Matrix6Xd> J,
+                      Vector3d* x, Matrix3d* R) {
   spatial_kinematics(c, q, ws);
   fill_jacobian(ws, J);
   if (x) *x = ws.p_tip;
   if (R) *R = ws.R_tip;
 }
 
-Vector6d jacobian_dot_times_qd(const SpatialChain& c, const Ref<const VectorXd>& q,
-                               const Ref<const VectorXd>& qd, SpatialWorkspace& ws) {
+Vector6d jacobian_dot_times_qd(const SpatialChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                               SpatialWorkspace& ws) {
   spatial_kinematics(c, q, ws);
   spatial_motion_pass(c, qd, static_cast<const VectorXd*>(nullptr), ws);
   return tip_acceleration(ws);
 }
 
-void jacobian_with_dot(const SpatialChain& c, const Ref<const VectorXd>& q,
-                       const Ref<const VectorXd>& qd, SpatialWorkspace& ws, Ref<Matrix6Xd> J,
-                       Vector6d& Jdqd) {
+void jacobian_with_dot(const SpatialChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                       SpatialWorkspace& ws, Ref<Matrix6Xd> J, Vector6d& Jdqd) {
   spatial_kinematics(c, q, ws);
   fill_jacobian(ws, J);
   spatial_motion_pass(c, qd, static_cast<const VectorXd*>(nullptr), ws);
   Jdqd = tip_acceleration(ws);
 }
 
-void mass_matrix(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws,
-                 Ref<MatrixXd> M) {
+void mass_matrix(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws, Ref<MatrixXd> M) {
   spatial_kinematics(c, q, ws);
   crba(c, ws, M);
 }
 
-void inverse_dynamics(const SpatialChain& c, const Ref<const VectorXd>& q,
-                      const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,
-                      SpatialWorkspace& ws, Ref<VectorXd> tau) {
+void inverse_dynamics(const SpatialChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                      const Ref<const VectorXd>& qdd, SpatialWorkspace& ws, Ref<VectorXd> tau) {
   spatial_rnea_body(c, q, qd, &qdd, ws, tau);
 }
 
-void bias_forces(const SpatialChain& c, const Ref<const VectorXd>& q,
-                 const Ref<const VectorXd>& qd, SpatialWorkspace& ws, Ref<VectorXd> h) {
+void bias_forces(const SpatialChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                 SpatialWorkspace& ws, Ref<VectorXd> h) {
   spatial_rnea_body(c, q, qd, static_cast<const Ref<const VectorXd>*>(nullptr), ws, h);
 }
 
-double kinetic_energy(const SpatialChain& c, const Ref<const VectorXd>& q,
-                      const Ref<const VectorXd>& qd, SpatialWorkspace& ws) {
+double kinetic_energy(const SpatialChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                      SpatialWorkspace& ws) {
   spatial_kinematics(c, q, ws);
   spatial_motion_pass(c, qd, static_cast<const VectorXd*>(nullptr), ws);
   double e = 0.0;
@@ -131,16 +127,15 @@ double kinetic_energy(const SpatialChain& c, const Ref<const VectorXd>& q,
   return e;
 }
 
-double potential_energy(const SpatialChain& c, const Ref<const VectorXd>& q,
-                        SpatialWorkspace& ws) {
+double potential_energy(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws) {
   spatial_kinematics(c, q, ws);
   double e = 0.0;
   for (std::size_t i = 0; i < c.bodies.size(); ++i) e -= c.gravity.dot(ws.h[i]);  // h = m c
   return e;
 }
 
-void evaluate_stage(const SpatialChain& c, const Ref<const VectorXd>& q,
-                    const Ref<const VectorXd>& qd, SpatialWorkspace& ws, SpatialStage& out) {
+void evaluate_stage(const SpatialChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                    SpatialWorkspace& ws, SpatialStage& out) {
   spatial_kinematics(c, q, ws);
   out.x = ws.p_tip;
   out.R = ws.R_tip;

@@ -88,8 +88,7 @@ void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>&
 // Forward Newton-Euler pass after spatial_kinematics: body velocities and spatial accelerations
 // without gravity, a_i = a_{i-1} + s_i qdd_i + v_i x s_i qd_i. qdd null means q_ddot = 0.
 template <class S, class QD, class QDD>
-void spatial_motion_pass(const SpatialChain& c, const QD& qd, const QDD* qdd,
-                         SpatialWorkspaceT<S>& ws) {
+void spatial_motion_pass(const SpatialChain& c, const QD& qd, const QDD* qdd, SpatialWorkspaceT<S>& ws) {
   using V3 = Eigen::Matrix<S, 3, 1>;
   V3 vw = V3::Zero(), vv = V3::Zero(), aw = V3::Zero(), av = V3::Zero();
   for (std::size_t i = 0; i < c.bodies.size(); ++i) {
@@ -142,8 +141,7 @@ void spatial_force_pass(const SpatialChain& c, SpatialWorkspaceT<S>& ws, T& tau)
 
 // Recursive Newton-Euler with gravity: tau = M(q) qdd + h(q, qd). q, qd, qdd, tau: n.
 template <class S, class Q, class QD, class QDD, class T>
-void spatial_rnea(const SpatialChain& c, const Q& q, const QD& qd, const QDD& qdd,
-                  SpatialWorkspaceT<S>& ws, T& tau) {
+void spatial_rnea(const SpatialChain& c, const Q& q, const QD& qd, const QDD& qdd, SpatialWorkspaceT<S>& ws, T& tau) {
   spatial_kinematics(c, q, ws);
   spatial_motion_pass(c, qd, &qdd, ws);
   spatial_force_pass(c, ws, tau);
@@ -156,8 +154,8 @@ void spatial_rnea(const SpatialChain& c, const Q& q, const QD& qd, const QDD& qd
 // evaluate_stage uses because the Jacobian and CRBA need world quantities anyway. Uses ws.vw..ff
 // as body-frame scratch. q, qd, qdd, tau: n; qdd null means q_ddot = 0.
 template <class S, class Q, class QD, class QDD, class T>
-void spatial_rnea_body(const SpatialChain& c, const Q& q, const QD& qd, const QDD* qdd,
-                       SpatialWorkspaceT<S>& ws, T& tau) {
+void spatial_rnea_body(const SpatialChain& c, const Q& q, const QD& qd, const QDD* qdd, SpatialWorkspaceT<S>& ws,
+                       T& tau) {
   using V3 = Eigen::Matrix<S, 3, 1>;
   using M3 = Eigen::Matrix<S, 3, 3>;
   const std::size_t n = c.bodies.size();

@@ -76,8 +76,7 @@ void add_inertial(const std::string& file, const urdf::Link& link, const Transfo
   if (!link.inertial) return;
   const urdf::Inertial& in = *link.inertial;
   const std::string where = "link " + link.name;
-  if (!std::isfinite(in.mass) || in.mass <= 0.0)
-    throw InputError(file, where, "a mass > 0", num(in.mass));
+  if (!std::isfinite(in.mass) || in.mass <= 0.0) throw InputError(file, where, "a mass > 0", num(in.mass));
   Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   if (!I.allFinite()) throw InputError(file, where, "a finite inertia tensor", "a non-finite entry");
@@ -101,14 +100,13 @@ void add_inertial(const std::string& file, const urdf::Link& link, const Transfo
 }
 
 // Adds `link` and, recursively, every link fixed to it, except along the joint `skip` (the path's).
-void add_fixed_subtree(const std::string& file, const urdf::Link& link, const Transform& T,
-                       const urdf::Joint* skip, Lump& lump) {
+void add_fixed_subtree(const std::string& file, const urdf::Link& link, const Transform& T, const urdf::Joint* skip,
+                       Lump& lump) {
   add_inertial(file, link, T, lump);
   for (std::size_t k = 0; k < link.child_joints.size(); ++k) {
     const urdf::Joint& j = *link.child_joints[k];
     if (&j == skip || j.type != urdf::Joint::FIXED) continue;
-    add_fixed_subtree(file, *link.child_links[k], T * to_transform(j.parent_to_joint_origin_transform),
-                      nullptr, lump);
+    add_fixed_subtree(file, *link.child_links[k], T * to_transform(j.parent_to_joint_origin_transform), nullptr, lump);
   }
 }
 
@@ -129,9 +127,12 @@ Matrix3d rotation_to_axis(const Vector3d& k) {
 
 std::string joint_kind(int type) {
   switch (type) {
-    case urdf::Joint::FLOATING: return "a floating joint";
-    case urdf::Joint::PLANAR: return "a planar joint";
-    default: return "a joint of unknown type";
+    case urdf::Joint::FLOATING:
+      return "a floating joint";
+    case urdf::Joint::PLANAR:
+      return "a planar joint";
+    default:
+      return "a joint of unknown type";
   }
 }
 
@@ -155,9 +156,8 @@ std::string one_line(std::string s) {
 
 }  // namespace
 
-SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file,
-                              const std::string& base_link, const std::string& tip_link,
-                              const Vector3d& tip_offset, const Vector3d& gravity) {
+SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file, const std::string& base_link,
+                              const std::string& tip_link, const Vector3d& tip_offset, const Vector3d& gravity) {
   urdf::ModelInterfaceSharedPtr model;
   {
     Capture capture;
@@ -204,8 +204,7 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file,
       if (!in_base) add_fixed_subtree(file, child, T, next, lump);
       continue;
     }
-    if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS &&
-        j.type != urdf::Joint::PRISMATIC)
+    if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC)
       throw InputError(file, where, "a revolute, continuous, prismatic or fixed joint", joint_kind(j.type));
     const Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
     if (!axis.allFinite() || axis.norm() < 1e-9)
@@ -217,12 +216,10 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file,
     if (j.type != urdf::Joint::CONTINUOUS) {
       lo = j.limits->lower;
       hi = j.limits->upper;
-      if (!(lo <= hi))
-        throw InputError(file, where, "position limits lower <= upper", num(lo) + " > " + num(hi));
+      if (!(lo <= hi)) throw InputError(file, where, "position limits lower <= upper", num(lo) + " > " + num(hi));
     }
     if (!in_base) {
-      if (lump.inertials == 0)
-        throw InputError(file, "link " + body_link, "an inertial on the moving body", "none");
+      if (lump.inertials == 0) throw InputError(file, "link " + body_link, "an inertial on the moving body", "none");
       finish_body(lump, c.bodies.back());
     }
     in_base = false;
@@ -246,8 +243,7 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file,
   if (c.bodies.empty())
     throw InputError(file, "link " + tip_link, "a link moved by a joint below link " + base_link,
                      "no moving joint between them");
-  if (lump.inertials == 0)
-    throw InputError(file, "link " + body_link, "an inertial on the moving body", "none");
+  if (lump.inertials == 0) throw InputError(file, "link " + body_link, "an inertial on the moving body", "none");
   finish_body(lump, c.bodies.back());
   c.tip_E = T.R;
   c.tip_r = T.p + T.R * tip_offset;
@@ -259,9 +255,8 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file,
   return c;
 }
 
-SpatialChain read_urdf_chain(const std::string& file, const std::string& base_link,
-                             const std::string& tip_link, const Vector3d& tip_offset,
-                             const Vector3d& gravity) {
+SpatialChain read_urdf_chain(const std::string& file, const std::string& base_link, const std::string& tip_link,
+                             const Vector3d& tip_offset, const Vector3d& gravity) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "(document)", "a readable URDF file", "no such file or no access");
   std::ostringstream s;

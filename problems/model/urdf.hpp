@@ -12,13 +12,12 @@ namespace rrb {
 // The chain from `base_link` (the world frame) to `tip_link`; the tip point is `tip_offset` (m) in
 // the tip link's frame. Bad input throws InputError (problems/json_input.hpp) with one line naming
 // the file and the link or joint at fault ("joint panda_joint4", "link panda_link3").
-SpatialChain read_urdf_chain(const std::string& file, const std::string& base_link,
-                             const std::string& tip_link, const Eigen::Vector3d& tip_offset,
-                             const Eigen::Vector3d& gravity);
+SpatialChain read_urdf_chain(const std::string& file, const std::string& base_link, const std::string& tip_link,
+                             const Eigen::Vector3d& tip_offset, const Eigen::Vector3d& gravity);
 
 // The same from URDF text; `file` names it in errors.
-SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file,
-                              const std::string& base_link, const std::string& tip_link,
-                              const Eigen::Vector3d& tip_offset, const Eigen::Vector3d& gravity);
+SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file, const std::string& base_link,
+                              const std::string& tip_link, const Eigen::Vector3d& tip_offset,
+                              const Eigen::Vector3d& gravity);
 
 }  // namespace rrb

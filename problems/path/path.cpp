@@ -55,8 +55,7 @@ int Path::piece_at(double t) const {
   return static_cast<int>(it - breaks_.begin()) - 1;
 }
 
-PiecewisePolynomialPath::PiecewisePolynomialPath(std::vector<Segment> segments)
-    : segments_(std::move(segments)) {
+PiecewisePolynomialPath::PiecewisePolynomialPath(std::vector<Segment> segments) : segments_(std::move(segments)) {
   if (segments_.empty()) throw std::invalid_argument("piecewise-polynomial path without segments");
   breaks_.push_back(segments_.front().t0);
   for (const auto& s : segments_) breaks_.push_back(s.t1);
@@ -68,11 +67,9 @@ PathPoint PiecewisePolynomialPath::eval(double t, int piece) const {
   return {{x.s, y.s}, {x.sd, y.sd}, {x.sdd, y.sdd}};
 }
 
-StraightLinePath::StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law,
-                                   double t0, double t1)
+StraightLinePath::StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law, double t0, double t1)
     : start_(start), end_(end), law_(law) {
-  breaks_ = law == TimeLaw::quintic ? std::vector<double>{t0, t1}
-                                    : std::vector<double>{t0, 0.5 * (t0 + t1), t1};
+  breaks_ = law == TimeLaw::quintic ? std::vector<double>{t0, t1} : std::vector<double>{t0, 0.5 * (t0 + t1), t1};
 }
 
 PathPoint StraightLinePath::eval(double t, int piece) const {
@@ -81,8 +78,8 @@ PathPoint StraightLinePath::eval(double t, int piece) const {
   return {start_ + s.s * d, s.sd * d, s.sdd * d};
 }
 
-CirclePath::CirclePath(Eigen::Vector2d centre, double radius, double start_angle,
-                       double revolutions, double t0, double t1, TimeLaw law)
+CirclePath::CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions, double t0,
+                       double t1, TimeLaw law)
     : centre_(centre), radius_(radius), start_angle_(start_angle), revolutions_(revolutions), law_(law) {
   breaks_ = {t0, t1};
 }

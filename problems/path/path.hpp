@@ -72,8 +72,8 @@ class StraightLinePath final : public Path {
 // quintic s (at rest at both ends) or a constant rate.
 class CirclePath final : public Path {
  public:
-  CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions,
-             double t0, double t1, TimeLaw law = TimeLaw::quintic);
+  CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions, double t0, double t1,
+             TimeLaw law = TimeLaw::quintic);
   using Path::eval;
   PathPoint eval(double t, int piece) const override;
 

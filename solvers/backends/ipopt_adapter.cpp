@@ -100,8 +100,7 @@ class Tnlp final : public Ipopt::TNLP {
     lambda = Eigen::Map<const Eigen::VectorXd>(lam, m);
     objective = obj;
     violation = 0.0;
-    for (Index i = 0; i < m; ++i)
-      violation = std::max({violation, p->g_lo[i] - g[i], g[i] - p->g_hi[i]});
+    for (Index i = 0; i < m; ++i) violation = std::max({violation, p->g_lo[i] - g[i], g[i] - p->g_hi[i]});
     have_solution = true;
   }
 };
@@ -109,21 +108,36 @@ class Tnlp final : public Ipopt::TNLP {
 std::pair<Status, std::string> map_status(Ipopt::ApplicationReturnStatus s) {
   using A = Ipopt::ApplicationReturnStatus;
   switch (s) {
-    case A::Solve_Succeeded: return {Status::ok, "Solve_Succeeded"};
-    case A::Solved_To_Acceptable_Level: return {Status::ok, "Solved_To_Acceptable_Level"};
-    case A::Infeasible_Problem_Detected: return {Status::infeasible, "Infeasible_Problem_Detected"};
-    case A::Maximum_Iterations_Exceeded: return {Status::not_converged, "Maximum_Iterations_Exceeded"};
-    case A::Maximum_CpuTime_Exceeded: return {Status::time_limit, "Maximum_CpuTime_Exceeded"};
-    case A::Search_Direction_Becomes_Too_Small: return {Status::not_converged, "Search_Direction_Becomes_Too_Small"};
-    case A::Diverging_Iterates: return {Status::solver_error, "Diverging_Iterates"};
-    case A::Restoration_Failed: return {Status::solver_error, "Restoration_Failed"};
-    case A::Error_In_Step_Computation: return {Status::solver_error, "Error_In_Step_Computation"};
-    case A::Invalid_Number_Detected: return {Status::solver_error, "Invalid_Number_Detected"};
-    case A::Not_Enough_Degrees_Of_Freedom: return {Status::infeasible, "Not_Enough_Degrees_Of_Freedom"};
-    case A::Invalid_Problem_Definition: return {Status::solver_error, "Invalid_Problem_Definition"};
-    case A::Invalid_Option: return {Status::solver_error, "Invalid_Option"};
-    case A::Insufficient_Memory: return {Status::solver_error, "Insufficient_Memory"};
-    default: return {Status::solver_error, "Ipopt status " + std::to_string(static_cast<int>(s))};
+    case A::Solve_Succeeded:
+      return {Status::ok, "Solve_Succeeded"};
+    case A::Solved_To_Acceptable_Level:
+      return {Status::ok, "Solved_To_Acceptable_Level"};
+    case A::Infeasible_Problem_Detected:
+      return {Status::infeasible, "Infeasible_Problem_Detected"};
+    case A::Maximum_Iterations_Exceeded:
+      return {Status::not_converged, "Maximum_Iterations_Exceeded"};
+    case A::Maximum_CpuTime_Exceeded:
+      return {Status::time_limit, "Maximum_CpuTime_Exceeded"};
+    case A::Search_Direction_Becomes_Too_Small:
+      return {Status::not_converged, "Search_Direction_Becomes_Too_Small"};
+    case A::Diverging_Iterates:
+      return {Status::solver_error, "Diverging_Iterates"};
+    case A::Restoration_Failed:
+      return {Status::solver_error, "Restoration_Failed"};
+    case A::Error_In_Step_Computation:
+      return {Status::solver_error, "Error_In_Step_Computation"};
+    case A::Invalid_Number_Detected:
+      return {Status::solver_error, "Invalid_Number_Detected"};
+    case A::Not_Enough_Degrees_Of_Freedom:
+      return {Status::infeasible, "Not_Enough_Degrees_Of_Freedom"};
+    case A::Invalid_Problem_Definition:
+      return {Status::solver_error, "Invalid_Problem_Definition"};
+    case A::Invalid_Option:
+      return {Status::solver_error, "Invalid_Option"};
+    case A::Insufficient_Memory:
+      return {Status::solver_error, "Insufficient_Memory"};
+    default:
+      return {Status::solver_error, "Ipopt status " + std::to_string(static_cast<int>(s))};
   }
 }
 
@@ -174,8 +188,8 @@ IpoptOutcome IpoptSolver::solve(const NlpProblem& problem) {
   }
   Tnlp& t = *impl_->tnlp;
   t.p = &problem;
-  const bool reuse = impl_->settings.warm_start && t.have_solution && t.x.size() == problem.n &&
-                     t.lambda.size() == problem.m;
+  const bool reuse =
+      impl_->settings.warm_start && t.have_solution && t.x.size() == problem.n && t.lambda.size() == problem.m;
   t.warm = reuse;
   auto opts = impl_->app->Options();
   opts->SetStringValue("warm_start_init_point", reuse ? "yes" : "no");

@@ -20,10 +20,10 @@
 namespace rrb {
 
 struct NlpProblem {
-  int n = 0;  // variables
-  int m = 0;  // constraints
-  Eigen::VectorXd x_lo, x_hi, g_lo, g_hi;  // use +-1e20 for no bound (Ipopt's convention)
-  Eigen::VectorXd x0;                      // starting point
+  int n = 0;                                            // variables
+  int m = 0;                                            // constraints
+  Eigen::VectorXd x_lo, x_hi, g_lo, g_hi;               // use +-1e20 for no bound (Ipopt's convention)
+  Eigen::VectorXd x0;                                   // starting point
   std::vector<std::pair<int, int>> jacobian_structure;  // (row, column) of each non-zero of dg/dx
   std::vector<std::pair<int, int>> hessian_structure;   // lower triangle (row >= column); empty: L-BFGS
   bool linear = false;  // f linear and g affine: constant derivatives and a zero (exact) Hessian
@@ -40,26 +40,26 @@ struct NlpProblem {
 };
 
 struct IpoptSettings {
-  double tol = 1e-10;                  // Ipopt "tol"
-  double constr_viol_tol = 1e-10;      // Ipopt "constr_viol_tol"
-  int max_iter = 500;                  // Ipopt "max_iter"
-  double max_cpu_time = 1e6;           // s, Ipopt "max_cpu_time"
-  std::string linear_solver = "mumps"; // Ipopt "linear_solver" (Debian's Ipopt ships MUMPS)
-  int print_level = 0;                 // Ipopt "print_level" (0: silent)
-  bool warm_start = false;             // start from the previous solve's primal and dual point
-  double bound_relax_factor = 1e-8;    // Ipopt "bound_relax_factor": bounds are loosened by this
-                                       // (relative); 0 keeps them exact, as an LP's optimum needs
-  std::string mu_strategy;             // Ipopt "mu_strategy" ("monotone", "adaptive"); empty: Ipopt's
-                                       // default (adaptive with L-BFGS, monotone with an exact Hessian)
+  double tol = 1e-10;                   // Ipopt "tol"
+  double constr_viol_tol = 1e-10;       // Ipopt "constr_viol_tol"
+  int max_iter = 500;                   // Ipopt "max_iter"
+  double max_cpu_time = 1e6;            // s, Ipopt "max_cpu_time"
+  std::string linear_solver = "mumps";  // Ipopt "linear_solver" (Debian's Ipopt ships MUMPS)
+  int print_level = 0;                  // Ipopt "print_level" (0: silent)
+  bool warm_start = false;              // start from the previous solve's primal and dual point
+  double bound_relax_factor = 1e-8;     // Ipopt "bound_relax_factor": bounds are loosened by this
+                                        // (relative); 0 keeps them exact, as an LP's optimum needs
+  std::string mu_strategy;              // Ipopt "mu_strategy" ("monotone", "adaptive"); empty: Ipopt's
+                                        // default (adaptive with L-BFGS, monotone with an exact Hessian)
 };
 
 struct IpoptOutcome {
   Status status = Status::solver_error;
-  std::string message;                 // Ipopt's return status in words
+  std::string message;  // Ipopt's return status in words
   int iterations = 0;
   double objective = 0.0;
-  double constraint_violation = 0.0;   // max |g - clamp(g, g_lo, g_hi)| at the solution
-  Eigen::VectorXd x;                   // the final point
+  double constraint_violation = 0.0;  // max |g - clamp(g, g_lo, g_hi)| at the solution
+  Eigen::VectorXd x;                  // the final point
 };
 
 // One Ipopt application, configured once and reused for many solves (per-step use needs that).

@@ -10,13 +10,13 @@ namespace rrb {
 
 enum class IpoptLinearSolver { mumps, ma27, ma57, pardiso };
 inline const ChoiceTable<IpoptLinearSolver> kIpoptLinearSolvers{{"mumps", IpoptLinearSolver::mumps},
-                                                                 {"ma27", IpoptLinearSolver::ma27},
-                                                                 {"ma57", IpoptLinearSolver::ma57},
-                                                                 {"pardiso", IpoptLinearSolver::pardiso}};
+                                                                {"ma27", IpoptLinearSolver::ma27},
+                                                                {"ma57", IpoptLinearSolver::ma57},
+                                                                {"pardiso", IpoptLinearSolver::pardiso}};
 
 struct IpoptOptions {
-  double tol = 1e-8;                                        // Ipopt tol (and constr_viol_tol)
-  int max_iter = 3000;                                      // Ipopt max_iter
+  double tol = 1e-8;                                           // Ipopt tol (and constr_viol_tol)
+  int max_iter = 3000;                                         // Ipopt max_iter
   IpoptLinearSolver linear_solver = IpoptLinearSolver::mumps;  // Ipopt linear_solver
 };
 

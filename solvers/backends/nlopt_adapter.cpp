@@ -38,9 +38,7 @@ struct NloptSolver::Impl {
   Eigen::VectorXd c_eq, c_in;
 
   bool built_for(const NloptProblem& p) const {
-    const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-      return a.size() == b.size() && a == b;
-    };
+    const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a.size() == b.size() && a == b; };
     return opt && n == p.n && same(eq_tol, p.equality.tol) && same(in_tol, p.inequality.tol) &&
            bounded == (p.x_lo.size() > 0 || p.x_hi.size() > 0);
   }
@@ -148,13 +146,18 @@ NloptOutcome NloptSolver::solve(const NloptProblem& p) {
 
   // A malformed problem is the caller's error, said plainly rather than through NLopt.
   std::string bad;
-  if (p.n <= 0) bad = "n must be positive";
-  else if (p.x0.size() != p.n) bad = "x0 has " + std::to_string(p.x0.size()) + " values for n = " + std::to_string(p.n);
-  else if (!p.f) bad = "no objective";
+  if (p.n <= 0)
+    bad = "n must be positive";
+  else if (p.x0.size() != p.n)
+    bad = "x0 has " + std::to_string(p.x0.size()) + " values for n = " + std::to_string(p.n);
+  else if (!p.f)
+    bad = "no objective";
   else if ((p.x_lo.size() > 0 || p.x_hi.size() > 0) && (p.x_lo.size() != p.n || p.x_hi.size() != p.n))
     bad = "bounds must both have n values (or both be empty)";
-  else if (p.equality.rows() > 0 && !p.equality.c) bad = "equality tolerances without a function";
-  else if (p.inequality.rows() > 0 && !p.inequality.c) bad = "inequality tolerances without a function";
+  else if (p.equality.rows() > 0 && !p.equality.c)
+    bad = "equality tolerances without a function";
+  else if (p.inequality.rows() > 0 && !p.inequality.c)
+    bad = "inequality tolerances without a function";
   if (!bad.empty()) {
     out.result = "INVALID_ARGS";
     out.message = head + "INVALID_ARGS (" + bad + ")";
@@ -189,12 +192,18 @@ NloptOutcome NloptSolver::solve(const NloptProblem& p) {
       case nlopt::SUCCESS:
       case nlopt::STOPVAL_REACHED:
       case nlopt::FTOL_REACHED:
-      case nlopt::XTOL_REACHED: out.status = Status::ok; break;
+      case nlopt::XTOL_REACHED:
+        out.status = Status::ok;
+        break;
       case nlopt::MAXEVAL_REACHED:
         out.status = im.settings.budget_is_success ? Status::ok : Status::not_converged;
         break;
-      case nlopt::MAXTIME_REACHED: out.status = im.settings.budget_is_success ? Status::ok : Status::time_limit; break;
-      default: out.status = Status::solver_error; break;
+      case nlopt::MAXTIME_REACHED:
+        out.status = im.settings.budget_is_success ? Status::ok : Status::time_limit;
+        break;
+      default:
+        out.status = Status::solver_error;
+        break;
     }
   } catch (const nlopt::roundoff_limited&) {
     // NLopt: "the result is often still useful"; the point is in out.x for the caller to judge.
@@ -255,8 +264,7 @@ NloptOutcome NloptSolver::solve(const NloptProblem& p) {
   if (!detail.empty()) out.message += " (" + detail + ")";
   out.message += " after " + std::to_string(out.evaluations) + " evaluations";
   if (out.status == Status::ok && !(ran && out.x.allFinite() && std::isfinite(out.objective) &&
-                                    std::isfinite(out.equality_violation) &&
-                                    std::isfinite(out.inequality_violation))) {
+                                    std::isfinite(out.equality_violation) && std::isfinite(out.inequality_violation))) {
     out.status = Status::solver_error;
     out.message += ", but the solution is not finite";
   }

@@ -34,13 +34,13 @@ struct NloptConstraints {
 };
 
 struct NloptProblem {
-  int n = 0;                       // variables
-  Eigen::VectorXd x_lo, x_hi;      // bounds (size n), +-infinity for none; empty: no bounds at all
-  Eigen::VectorXd x0;              // starting point (size n)
+  int n = 0;                   // variables
+  Eigen::VectorXd x_lo, x_hi;  // bounds (size n), +-infinity for none; empty: no bounds at all
+  Eigen::VectorXd x0;          // starting point (size n)
   // f(x) and, when `grad` is not empty, df/dx into it.
   std::function<double(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad)> f;
-  NloptConstraints equality;       // c_eq(x) = 0
-  NloptConstraints inequality;     // c_in(x) <= 0
+  NloptConstraints equality;    // c_eq(x) = 0
+  NloptConstraints inequality;  // c_in(x) <= 0
 };
 
 struct NloptSettings {
@@ -51,24 +51,24 @@ struct NloptSettings {
   double ftol_rel = 1e-10;             // NLopt ftol_rel (0: not used)
   double ftol_abs = 0.0;               // NLopt ftol_abs (0: not used)
   double stopval = -std::numeric_limits<double>::infinity();  // NLopt stopval: stop once f <= this
-  int maxeval = 1000;                  // NLopt maxeval, objective evaluations (<= 0: no limit)
-  double maxtime = 0.0;                // s, NLopt maxtime (0: no limit)
-  unsigned population = 0;             // NLopt population of CRS2, ISRES, ESCH, MLSL (0: NLopt's default)
-  long seed = -1;                      // >= 0: nlopt::srand(seed) before each solve, for a repeatable
-                                       // stochastic algorithm (NLopt's generator is process-wide); < 0: leave it
-  bool budget_is_success = false;      // MAXEVAL_REACHED and MAXTIME_REACHED count as ok (a search run
-                                       // to its budget, e.g. GN_DIRECT_L); otherwise not_converged / time_limit
+  int maxeval = 1000;                                         // NLopt maxeval, objective evaluations (<= 0: no limit)
+  double maxtime = 0.0;                                       // s, NLopt maxtime (0: no limit)
+  unsigned population = 0;         // NLopt population of CRS2, ISRES, ESCH, MLSL (0: NLopt's default)
+  long seed = -1;                  // >= 0: nlopt::srand(seed) before each solve, for a repeatable
+                                   // stochastic algorithm (NLopt's generator is process-wide); < 0: leave it
+  bool budget_is_success = false;  // MAXEVAL_REACHED and MAXTIME_REACHED count as ok (a search run
+                                   // to its budget, e.g. GN_DIRECT_L); otherwise not_converged / time_limit
 };
 
 struct NloptOutcome {
   Status status = Status::solver_error;
-  std::string message;                 // "NLopt LD_SLSQP: XTOL_REACHED after 12 evaluations", or the failure
-  std::string result;                  // NLopt's result name: XTOL_REACHED, ROUNDOFF_LIMITED, FORCED_STOP, ...
-  int evaluations = 0;                 // objective evaluations of this solve
-  double objective = 0.0;              // f at x as NLopt reported it
-  double equality_violation = 0.0;     // max |c_eq| at x (0 without equality rows)
-  double inequality_violation = 0.0;   // max(0, c_in) at x (0 without inequality rows)
-  Eigen::VectorXd x;                   // NLopt's final (best) point; also after a failure when NLopt left one
+  std::string message;                // "NLopt LD_SLSQP: XTOL_REACHED after 12 evaluations", or the failure
+  std::string result;                 // NLopt's result name: XTOL_REACHED, ROUNDOFF_LIMITED, FORCED_STOP, ...
+  int evaluations = 0;                // objective evaluations of this solve
+  double objective = 0.0;             // f at x as NLopt reported it
+  double equality_violation = 0.0;    // max |c_eq| at x (0 without equality rows)
+  double inequality_violation = 0.0;  // max(0, c_in) at x (0 without inequality rows)
+  Eigen::VectorXd x;                  // NLopt's final (best) point; also after a failure when NLopt left one
 };
 
 // One NLopt optimiser, configured once and reused for many solves of problems of the same shape

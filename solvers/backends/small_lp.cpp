@@ -18,12 +18,18 @@ constexpr double kPivotTol = 1e-11;
 
 const char* to_string(SmallLpOutcome o) {
   switch (o) {
-    case SmallLpOutcome::optimal: return "optimal";
-    case SmallLpOutcome::singular_start: return "the start basis is singular";
-    case SmallLpOutcome::infeasible_start: return "the start basis is infeasible";
-    case SmallLpOutcome::iteration_limit: return "iteration limit reached";
-    case SmallLpOutcome::unbounded: return "unbounded";
-    case SmallLpOutcome::singular_basis: return "the basis became singular";
+    case SmallLpOutcome::optimal:
+      return "optimal";
+    case SmallLpOutcome::singular_start:
+      return "the start basis is singular";
+    case SmallLpOutcome::infeasible_start:
+      return "the start basis is infeasible";
+    case SmallLpOutcome::iteration_limit:
+      return "iteration limit reached";
+    case SmallLpOutcome::unbounded:
+      return "unbounded";
+    case SmallLpOutcome::singular_basis:
+      return "the basis became singular";
   }
   return "?";
 }

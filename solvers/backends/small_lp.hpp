@@ -54,7 +54,7 @@ struct SmallLpSettings {
   // 4e-12 and 6e-11 relative of a fresh factorisation's, so 32 keeps the updates' error well below
   // the 1e-10 the answers are certified to, at one O(nv^3) factorisation per 32 O(nv^2) pivots.
   int refactor_every = 32;  // at most resize()'s max_etas
-  bool dual_start = true;  // continue from a primal infeasible, dual feasible start by the dual simplex
+  bool dual_start = true;   // continue from a primal infeasible, dual feasible start by the dual simplex
   // Recompute the final vertex from a fresh factorisation before declaring it optimal (see the
   // top). Off only in tests, to compare the updated factorisation with a fresh one.
   bool refresh_at_end = true;
@@ -92,11 +92,11 @@ class SmallLp {
   // Runs the simplex from the working set in `basis`.
   SmallLpOutcome solve(const SmallLpSettings& settings);
 
-  const Eigen::VectorXd& x() const { return x_; }       // the last vertex
+  const Eigen::VectorXd& x() const { return x_; }             // the last vertex
   const Eigen::VectorXd& multipliers() const { return mu_; }  // of the working rows, at the last vertex
-  int iterations() const { return iterations_; }         // pivots of the last solve (primal and dual)
-  int dual_iterations() const { return dual_iterations_; }  // of which dual simplex pivots
-  int degenerate_steps() const { return degenerate_; }   // pivots of zero length in the last solve
+  int iterations() const { return iterations_; }              // pivots of the last solve (primal and dual)
+  int dual_iterations() const { return dual_iterations_; }    // of which dual simplex pivots
+  int degenerate_steps() const { return degenerate_; }        // pivots of zero length in the last solve
   int refactorisations() const { return refactorisations_; }  // fresh factorisations in the last solve
   bool basis_has_fixed_rows() const;
 
@@ -109,8 +109,8 @@ class SmallLp {
   // and lambda updated.
   void replace_row(int pos, const Eigen::VectorXd& d);
   void row_of(int e, Eigen::VectorXd& out) const;  // working entry e's row of B
-  double row_size_bound(int k) const;  // an upper bound on the size of row k's terms at x (cheap)
-  double row_size(int k) const;        // the size of row k's terms at x: what its rounding scales with
+  double row_size_bound(int k) const;              // an upper bound on the size of row k's terms at x (cheap)
+  double row_size(int k) const;                    // the size of row k's terms at x: what its rounding scales with
 
   int nv_ = 0, me_ = 0, mi_ = 0;
   Eigen::MatrixXd lu_;         // nv x nv: the factors of P D B
@@ -119,11 +119,11 @@ class SmallLp {
   Eigen::MatrixXd eta_;        // nv x (refactor_every): eta vectors since the fresh factorisation
   Eigen::VectorXi eta_pos_;    // the row of B each eta replaced
   int etas_ = 0;
-  double xmax_ = 0.0;          // max_j |x_j|
+  double xmax_ = 0.0;  // max_j |x_j|
   Eigen::VectorXd x_, mu_, lambda_, p_, d_, a_, work_;
-  Eigen::VectorXd slack_, gp_;           // mi: g - G x, and G p
-  Eigen::VectorXd row_max_, row_abs_;    // mi: max_j |G_kj|, sum_j |G_kj| (per solve)
-  Eigen::VectorXi in_basis_;   // mi: 1 when inequality k is a working row
+  Eigen::VectorXd slack_, gp_;         // mi: g - G x, and G p
+  Eigen::VectorXd row_max_, row_abs_;  // mi: max_j |G_kj|, sum_j |G_kj| (per solve)
+  Eigen::VectorXi in_basis_;           // mi: 1 when inequality k is a working row
   int iterations_ = 0, dual_iterations_ = 0, degenerate_ = 0, refactorisations_ = 0;
 };
 

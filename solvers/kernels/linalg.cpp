@@ -33,9 +33,8 @@ void TaskLQ::min_norm_solve(const Eigen::Vector2d& b, Eigen::Ref<Eigen::VectorXd
   x = y1 * q1_ + y2 * q2_;
 }
 
-void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr,
-                      const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> work,
-                      Eigen::Ref<Eigen::VectorXd> x) {
+void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& b,
+                      Eigen::Ref<Eigen::VectorXd> work, Eigen::Ref<Eigen::VectorXd> x) {
   // A P = Q R: R (P^T x) = (Q^T b)_head.
   const Eigen::Index n = qr.cols();
   work = b;

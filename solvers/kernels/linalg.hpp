@@ -48,9 +48,8 @@ void apply_reflector(const QR& qr, Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x
 // Least-squares solution x (cols) of A x ~= b from the column-pivoted QR of A, which must have
 // full column rank (qr.rank() == cols): what qr.solve(b) gives, without its temporaries. `work`
 // (rows) is overwritten.
-void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr,
-                      const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> work,
-                      Eigen::Ref<Eigen::VectorXd> x);
+void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& b,
+                      Eigen::Ref<Eigen::VectorXd> work, Eigen::Ref<Eigen::VectorXd> x);
 
 // Reciprocal condition estimate 1 / (|A|_1 |A^-1|_1) of a square A from its PartialPivLU: the
 // algorithm of Eigen's PartialPivLU::rcond() (Hager and Higham, at most 10 solves; Eigen 3.4,

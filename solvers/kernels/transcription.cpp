@@ -339,8 +339,7 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
     idx = c.jac;
     for (int i = 0; i < n_; ++i) {
       for (std::size_t m = 0; m < c.cols.size(); ++m)
-        for (int j = 0; j < n_; ++j)
-          v[idx++] = (i == j ? c.c[m] : 0.0) - (c.cols[m] == c.node ? djt(i, j) : 0.0);
+        for (int j = 0; j < n_; ++j) v[idx++] = (i == j ? c.c[m] : 0.0) - (c.cols[m] == c.node ? djt(i, j) : 0.0);
       v[idx++] = -J_(0, i);
       v[idx++] = -J_(1, i);
     }
@@ -379,8 +378,7 @@ void Transcription::hessian_values(const VectorXd& x, double obj_factor, const V
     JtBuffers<HDual>& b = ad.jt2;
     for (int r = 0; r < n_; ++r)
       for (int p = r; p < n_; ++p) {
-        for (int i = 0; i < n_; ++i)
-          b.q[i] = {q_(i, node), i == p ? 1.0 : 0.0, i == r ? 1.0 : 0.0, 0.0};
+        for (int i = 0; i < n_; ++i) b.q[i] = {q_(i, node), i == p ? 1.0 : 0.0, i == r ? 1.0 : 0.0, 0.0};
         jacobian_transpose_times(ch, b.q, lb, b.px, b.py, b.out);
         double h = lx * b.px[n_].ab + ly * b.py[n_].ab;
         if (mu)
@@ -464,7 +462,7 @@ NlpProblem Transcription::nlp() const {
   if (objective_ == PathObjective::peak)
     for (const TorquePoint& e : points_)
       for (int i = 0; i < n_; ++i) {
-        p.g_lo[e.row + i] = -kInf;     // tau_i / tau_max_i - s <= 0
+        p.g_lo[e.row + i] = -kInf;      // tau_i / tau_max_i - s <= 0
         p.g_hi[e.row + n_ + i] = kInf;  // tau_i / |tau_min_i| + s >= 0
       }
   p.jacobian_structure = structure_;

@@ -127,23 +127,23 @@ class Transcription {
   struct TorquePoint {
     int node = 0;
     Stencil qd, qdd;
-    std::vector<int> cols;        // variable nodes (>= 1) it depends on, ascending
+    std::vector<int> cols;              // variable nodes (>= 1) it depends on, ascending
     std::vector<double> cq, cqd, cqdd;  // per col: d q / d q_col, d qd / d q_col, d qdd / d q_col
-    int row = 0, jac = 0;         // first constraint row and first Jacobian value
-    int u = -1;                   // sum-squares: first of its n torque variables u = tau / tau_max
-    std::vector<int> hess;        // exact Hessian: per (a, b) of its (cols x n)^2 node entries, the
-                                  // value index (lower triangle), or -1 (upper triangle)
+    int row = 0, jac = 0;               // first constraint row and first Jacobian value
+    int u = -1;                         // sum-squares: first of its n torque variables u = tau / tau_max
+    std::vector<int> hess;              // exact Hessian: per (a, b) of its (cols x n)^2 node entries, the
+                                        // value index (lower triangle), or -1 (upper triangle)
   };
   // Velocity continuity at a breakpoint node.
   struct Continuity {
     int node = 0;
-    Stencil left, right;          // the one-sided velocity formulas
-    std::vector<int> cols;        // variable nodes, ascending
-    std::vector<double> c;        // per col: d (qd^- - qd^+) / d q_col
-    int lambda = 0;               // first of its two variables
+    Stencil left, right;    // the one-sided velocity formulas
+    std::vector<int> cols;  // variable nodes, ascending
+    std::vector<double> c;  // per col: d (qd^- - qd^+) / d q_col
+    int lambda = 0;         // first of its two variables
     int row = 0, jac = 0;
-    std::vector<int> hess_qq;     // exact Hessian: n x n node block (-1: upper triangle)
-    std::vector<int> hess_lq;     // exact Hessian: 2 x n (lambda_b, q_b) values, row-major
+    std::vector<int> hess_qq;  // exact Hessian: n x n node block (-1: upper triangle)
+    std::vector<int> hess_lq;  // exact Hessian: 2 x n (lambda_b, q_b) values, row-major
   };
 
   int var(int node) const { return (node - 1) * n_; }  // first variable of q_node (node >= 1)
@@ -174,11 +174,11 @@ class Transcription {
 
   // Buffers (the programme is evaluated from one thread).
   mutable ChainWorkspace ws_;
-  mutable MatrixXd q_;                       // n x (N+1)
-  mutable VectorXd qd_, qdd_, tau_;          // n
-  mutable MatrixXd dq_, dqd_, dqdd_;         // n x n: d tau / d (q, qd, qdd) at a point
+  mutable MatrixXd q_;                // n x (N+1)
+  mutable VectorXd qd_, qdd_, tau_;   // n
+  mutable MatrixXd dq_, dqd_, dqdd_;  // n x n: d tau / d (q, qd, qdd) at a point
   mutable Matrix2Xd J_;
-  struct AdBuffers;                    // buffers of the differentiated recursions (transcription.cpp)
+  struct AdBuffers;  // buffers of the differentiated recursions (transcription.cpp)
   std::shared_ptr<AdBuffers> ad_;
 };
 

@@ -16,14 +16,12 @@ void WeightedTorqueSolver::resize(int n) {
   y_.resize(d_);
 }
 
-StepResult WeightedTorqueSolver::solve(const StageData& s, const Ref<const VectorXd>& w,
-                                       const Ref<const VectorXd>& c, double min_rcond,
-                                       Ref<VectorXd> qdd) {
+StepResult WeightedTorqueSolver::solve(const StageData& s, const Ref<const VectorXd>& w, const Ref<const VectorXd>& c,
+                                       double min_rcond, Ref<VectorXd> qdd) {
   // Particular solution of eq. 4, q_p = J^+ b; its factorisation also measures the rank of J.
   const double rcond = lq_.factorise(s.J);
   if (!(rcond >= min_rcond))  // NaN counts as singular
-    return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " +
-                                                     format_number(rcond) + ")");
+    return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
   lq_.min_norm_solve(s.b, qp_);
   if (d_ == 0) {  // no redundancy: q_p is the only solution
     qdd = qp_;
@@ -53,8 +51,8 @@ StepResult WeightedTorqueSolver::solve(const StageData& s, const Ref<const Vecto
   const double r_last = std::abs(qr_a_.matrixR()(d_ - 1, d_ - 1));
   const double rcond_a = r_first > 0.0 ? r_last / r_first : 0.0;
   if (!(rcond_a >= kMinRcondWMZ))
-    return StepResult::failure(Status::singular, "W M Z lost rank (|R_last|/|R_first| = " +
-                                                     format_number(rcond_a) + "): M is not positive definite");
+    return StepResult::failure(Status::singular, "W M Z lost rank (|R_last|/|R_first| = " + format_number(rcond_a) +
+                                                     "): M is not positive definite");
 
   // Least squares by the QR: A P = Q R gives R (P^T y) = (Q^T r)_head, solved in place.
   for (int k = 0; k < d_; ++k) apply_reflector(qr_a_, k, r_);  // r <- Q^T r = H_(d-1) ... H_0 r

@@ -29,8 +29,8 @@ class WeightedTorqueSolver {
   void resize(int n);
   // q_ddot of the problem above at the stage s; Status::singular when sigma_min/sigma_max of J is
   // below min_rcond or W M Z loses rank (q_ddot is then left untouched).
-  StepResult solve(const StageData& s, const Ref<const VectorXd>& w, const Ref<const VectorXd>& c,
-                   double min_rcond, Ref<VectorXd> qdd);
+  StepResult solve(const StageData& s, const Ref<const VectorXd>& w, const Ref<const VectorXd>& c, double min_rcond,
+                   Ref<VectorXd> qdd);
 
  private:
   int d_ = 0;                                  // redundancy n - 2 (0 for n <= 2)

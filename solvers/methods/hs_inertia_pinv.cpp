@@ -16,8 +16,7 @@ struct HsInertiaPinvOptions {
 
   static void declare(OptionBinder<HsInertiaPinvOptions>& b) {
     b.real("min_rcond", &HsInertiaPinvOptions::min_rcond,
-           "J M^-1 J^T counts as singular when sqrt(lambda_min/lambda_max) of it is below this",
-           Range::open(0.0, 1.0));
+           "J M^-1 J^T counts as singular when sqrt(lambda_min/lambda_max) of it is below this", Range::open(0.0, 1.0));
   }
 };
 
@@ -47,8 +46,7 @@ class HsInertiaPinv final : public LocalMethod {
     const double rcond = lq_.factorise(jl_);
     if (!(rcond >= options_.min_rcond))  // NaN counts as singular
       return StepResult::failure(Status::singular,
-                                 "J M^-1 J^T is singular (sqrt(lambda_min/lambda_max) = " +
-                                     format_number(rcond) + ")");
+                                 "J M^-1 J^T is singular (sqrt(lambda_min/lambda_max) = " + format_number(rcond) + ")");
     // Hollerbach and Suh 1987, inertia-weighted pseudo-inverse: u = (J L^-T)^+ b, q_ddot = L^-T u,
     // which is M^-1 J^T (J M^-1 J^T)^-1 b.
     lq_.min_norm_solve(s.b, qdd);

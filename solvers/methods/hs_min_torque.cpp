@@ -1,7 +1,7 @@
 // hs-min-torque: minimise |tau|^2 subject to J q_ddot = b, tau = M q_ddot + h (Hollerbach and Suh,
 // 1987; docs/methods.md). The null-space least squares is shared with hs-min-torque-range.
-#include "solvers/method.hpp"
 #include "solvers/kernels/weighted_torque.hpp"
+#include "solvers/method.hpp"
 
 namespace rrb {
 namespace {
@@ -26,8 +26,8 @@ class HsMinTorque final : public LocalMethod {
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
     solver_.resize(n);
-    w_ = VectorXd::Ones(n);   // W = I
-    c_ = VectorXd::Zero(n);   // no offset
+    w_ = VectorXd::Ones(n);  // W = I
+    c_ = VectorXd::Zero(n);  // no offset
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {

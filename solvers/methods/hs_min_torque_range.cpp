@@ -2,8 +2,8 @@
 // the torque least squares weighted by the allowable range (Hollerbach and Suh, 1987; docs/methods.md).
 // tau_mid = (tau_max + tau_min) / 2 and tau_half = (tau_max - tau_min) / 2, so asymmetric limits
 // pull the optimum towards the middle of each joint's range rather than towards zero.
-#include "solvers/method.hpp"
 #include "solvers/kernels/weighted_torque.hpp"
+#include "solvers/method.hpp"
 
 namespace rrb {
 namespace {
@@ -28,7 +28,7 @@ class HsMinTorqueRange final : public LocalMethod {
   void reset(const Problem& p) override {
     solver_.resize(p.robot.dof());
     // The loader guarantees tau_max > 0 > tau_min, so tau_half > 0 and W is positive.
-    c_ = 0.5 * (p.robot.tau_max + p.robot.tau_min);                  // tau_mid
+    c_ = 0.5 * (p.robot.tau_max + p.robot.tau_min);                   // tau_mid
     w_ = (0.5 * (p.robot.tau_max - p.robot.tau_min)).cwiseInverse();  // 1 / tau_half
   }
 

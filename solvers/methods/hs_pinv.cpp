@@ -12,8 +12,8 @@ struct HsPinvOptions {
   double min_rcond = 1e-3;
 
   static void declare(OptionBinder<HsPinvOptions>& b) {
-    b.real("min_rcond", &HsPinvOptions::min_rcond,
-           "J counts as singular when sigma_min/sigma_max of J is below this", Range::open(0.0, 1.0));
+    b.real("min_rcond", &HsPinvOptions::min_rcond, "J counts as singular when sigma_min/sigma_max of J is below this",
+           Range::open(0.0, 1.0));
   }
 };
 
@@ -28,10 +28,10 @@ class HsPinv final : public LocalMethod {
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
     const double rcond = lq_.factorise(s.J);
     if (!(rcond >= options_.min_rcond))  // NaN counts as singular
-      return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " +
-                                                       format_number(rcond) + ")");
-    lq_.min_norm_solve(s.b, qdd);             // eq. 4 solved in the least-norm sense
-    tau.noalias() = s.M * qdd;                // eq. 8 with B = I
+      return StepResult::failure(Status::singular,
+                                 "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
+    lq_.min_norm_solve(s.b, qdd);  // eq. 4 solved in the least-norm sense
+    tau.noalias() = s.M * qdd;     // eq. 8 with B = I
     tau += s.h;
     return {};
   }

@@ -21,8 +21,8 @@
 #include "problems/model/inverse_kinematics.hpp"
 #include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/backends/ipopt_options.hpp"
-#include "solvers/method.hpp"
 #include "solvers/kernels/transcription.hpp"
+#include "solvers/method.hpp"
 
 namespace rrb {
 namespace {
@@ -35,12 +35,12 @@ const ChoiceTable<HessianKind> kHessians{{"lbfgs", HessianKind::lbfgs}, {"exact"
 // tol, max_iter and linear_solver: IpoptOptions (defaults 1e-8, 3000, mumps).
 struct IpoptInfGlobalOptions : IpoptOptions {
   IpoptInfGlobalOptions() : IpoptOptions{1e-8, 3000} {}
-  int nodes = 100;                          // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
+  int nodes = 100;                                // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
   PathObjective objective = PathObjective::peak;  // peak: max |tau'| (epigraph); sum-squares: sum of |tau'|^2
-  std::string init = "hs-min-torque-range";  // local method whose rollout starts the solve ("none": q0)
-  double max_cpu_time = 600.0;              // s, Ipopt max_cpu_time
-  int print_level = 0;                      // Ipopt print_level (0: silent)
-  HessianKind hessian = HessianKind::lbfgs;  // lbfgs: Ipopt's limited-memory approximation; exact
+  std::string init = "hs-min-torque-range";       // local method whose rollout starts the solve ("none": q0)
+  double max_cpu_time = 600.0;                    // s, Ipopt max_cpu_time
+  int print_level = 0;                            // Ipopt print_level (0: silent)
+  HessianKind hessian = HessianKind::lbfgs;       // lbfgs: Ipopt's limited-memory approximation; exact
 
   static void declare(OptionBinder<IpoptInfGlobalOptions>& b) {
     b.integer("nodes", &IpoptInfGlobalOptions::nodes,
@@ -53,11 +53,9 @@ struct IpoptInfGlobalOptions : IpoptOptions {
     b.choice("init", &IpoptInfGlobalOptions::init,
              "local method whose rollout initialises the solve (falls back to hs-pinv, then to q0 carried "
              "along the path); none: q0 carried along the path",
-             {"hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma",
-              "none"});
+             {"hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma", "none"});
     declare_ipopt_options(b, "Ipopt iteration cap", 1000000);
-    b.real("max_cpu_time", &IpoptInfGlobalOptions::max_cpu_time, "Ipopt CPU-time limit in seconds",
-           Range::positive());
+    b.real("max_cpu_time", &IpoptInfGlobalOptions::max_cpu_time, "Ipopt CPU-time limit in seconds", Range::positive());
     b.integer("print_level", &IpoptInfGlobalOptions::print_level, "Ipopt print_level (0: silent)", 0, 12);
     b.choice("hessian", &IpoptInfGlobalOptions::hessian,
              "Hessian of the Lagrangian: lbfgs (Ipopt's limited-memory quasi-Newton) or exact (second "
@@ -117,7 +115,7 @@ class IpoptInfGlobal final : public PathMethod {
     std::unique_ptr<Transcription> tr;
     try {
       tr = std::make_unique<Transcription>(p, options_.nodes, options_.objective,
-                                          options_.hessian == HessianKind::exact);
+                                           options_.hessian == HessianKind::exact);
     } catch (const std::exception& e) {
       res.status = Status::solver_error;
       res.message = std::string("transcription: ") + e.what();
@@ -162,16 +160,14 @@ class IpoptInfGlobal final : public PathMethod {
     res.status = out.status;
     res.message = "Ipopt: " + out.message;
     const bool have_x = out.x.size() == nlp.n && out.x.allFinite();
-    if (have_x) res.trajectory = tr->trajectory(out.x);
-    else if (res.status == Status::ok) res.status = Status::solver_error;
-    res.counters = {{"ipopt_iterations", out.iterations},
-                    {"constraint_violation", out.constraint_violation},
-                    {"objective", out.objective},
-                    {"nodes", tr->intervals() + 1},
-                    {"intervals", tr->intervals()},
-                    {"variables", tr->num_variables()},
-                    {"constraints", tr->num_constraints()},
-                    {"init", used},
+    if (have_x)
+      res.trajectory = tr->trajectory(out.x);
+    else if (res.status == Status::ok)
+      res.status = Status::solver_error;
+    res.counters = {{"ipopt_iterations", out.iterations},   {"constraint_violation", out.constraint_violation},
+                    {"objective", out.objective},           {"nodes", tr->intervals() + 1},
+                    {"intervals", tr->intervals()},         {"variables", tr->num_variables()},
+                    {"constraints", tr->num_constraints()}, {"init", used},
                     {"initial_peak", initial_peak}};
     if (have_x) {
       // Both sides of every breakpoint (the trajectory carries only the right-hand side).

@@ -4,9 +4,9 @@
 // With tau' split by sign (tau / tau_max above zero, tau / |tau_min| below) the bounds are linear:
 //   M_i q_ddot + h_i <= t tau_max_i  and  -(M_i q_ddot + h_i) <= t |tau_min_i|,
 // so this is a linear programme in n + 1 unknowns; derivatives are exact and constant.
-#include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/backends/ipopt_options.hpp"
+#include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
 
@@ -16,8 +16,8 @@ namespace {
 // tol, max_iter (per stage) and linear_solver: IpoptOptions.
 struct IpoptInfLocalOptions : IpoptOptions {
   IpoptInfLocalOptions() : IpoptOptions{1e-10, 200} {}
-  bool warm_start = true;               // start each stage from the previous stage's primal-dual point
-  double min_rcond = 1e-3;              // J counts as singular below this sigma_min / sigma_max
+  bool warm_start = true;   // start each stage from the previous stage's primal-dual point
+  double min_rcond = 1e-3;  // J counts as singular below this sigma_min / sigma_max
 
   static void declare(OptionBinder<IpoptInfLocalOptions>& b) {
     declare_ipopt_options(b, "Ipopt iteration cap per stage", 100000);
@@ -47,7 +47,8 @@ class IpoptInfLocal final : public LocalMethod {
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
     const double rcond = lq_.factorise(s.J);
     if (!(rcond >= options_.min_rcond))
-      return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
+      return StepResult::failure(Status::singular,
+                                 "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
     // A feasible start: the minimum-norm acceleration and its peak |tau'|.
     lq_.min_norm_solve(s.b, qdd_);
     x0_.head(qdd_.size()) = qdd_;
@@ -64,9 +65,7 @@ class IpoptInfLocal final : public LocalMethod {
     return {};
   }
 
-  nlohmann::json counters() const override {
-    return {{"solves", solves_}, {"ipopt_iterations", iterations_}};
-  }
+  nlohmann::json counters() const override { return {{"solves", solves_}, {"ipopt_iterations", iterations_}}; }
 
  private:
   static IpoptSettings settings(const Options& o) {

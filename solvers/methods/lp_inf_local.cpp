@@ -35,10 +35,10 @@
 #include <cmath>
 #include <string>
 
+#include "solvers/backends/small_lp.hpp"
 #include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
-#include "solvers/backends/small_lp.hpp"
 
 namespace rrb {
 namespace {
@@ -51,7 +51,7 @@ struct LpInfLocalOptions {
   double tol = 1e-10;
   // Pivots per LP solve: a cold start takes about n (see the top), a warm one usually none.
   int max_iterations = 100;
-  bool warm_start = true;   // start from the previous solve's optimal basis
+  bool warm_start = true;  // start from the previous solve's optimal basis
   // A warm basis that the new stage makes primal infeasible (a row outside it became violated) but
   // whose multipliers are still >= 0 is continued by the dual simplex instead of a cold restart.
   bool dual_simplex = true;
@@ -66,8 +66,9 @@ struct LpInfLocalOptions {
            Range::open(0.0, 1e-3));
     b.integer("max_iterations", &LpInfLocalOptions::max_iterations,
               "simplex pivots per LP solve; more is a not_converged status", 1, 100000);
-    b.boolean("warm_start", &LpInfLocalOptions::warm_start,
-              "start from the previous solve's optimal set of active torque rows (cold when it is infeasible or singular)");
+    b.boolean(
+        "warm_start", &LpInfLocalOptions::warm_start,
+        "start from the previous solve's optimal set of active torque rows (cold when it is infeasible or singular)");
     b.boolean("dual_simplex", &LpInfLocalOptions::dual_simplex,
               "continue from a primal infeasible, dual feasible warm basis by the dual simplex (else start cold)");
     b.integer("refactor_every", &LpInfLocalOptions::refactor_every,
@@ -106,7 +107,8 @@ class LpInfLocal final : public LocalMethod {
     const int n = n_;
     const double rcond = lq_.factorise(s.J);
     if (!(rcond >= options_.min_rcond))  // NaN counts as singular
-      return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
+      return StepResult::failure(Status::singular,
+                                 "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
     // The programme at this stage, from the one builder of this LP (kernels/inf_norm_lp.hpp).
     builder_.set_stage_scaled(s, lp_.A, lp_.b, lp_.G, lp_.g);
     ++solves_;
@@ -147,13 +149,10 @@ class LpInfLocal final : public LocalMethod {
   }
 
   nlohmann::json counters() const override {
-    return {{"solves", solves_},
-            {"iterations", iterations_},
-            {"warm_starts", warm_starts_},
-            {"cold_starts", cold_starts_},
-            {"degenerate_pivots", degenerate_},
-            {"dual_continuations", dual_continuations_},
-            {"dual_pivots", dual_pivots_}};
+    return {
+        {"solves", solves_},           {"iterations", iterations_},        {"warm_starts", warm_starts_},
+        {"cold_starts", cold_starts_}, {"degenerate_pivots", degenerate_}, {"dual_continuations", dual_continuations_},
+        {"dual_pivots", dual_pivots_}};
   }
 
  private:

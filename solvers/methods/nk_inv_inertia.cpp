@@ -16,8 +16,7 @@ struct NkInvInertiaOptions {
 
   static void declare(OptionBinder<NkInvInertiaOptions>& b) {
     b.real("min_rcond", &NkInvInertiaOptions::min_rcond,
-           "J M^-1 J^T counts as singular when sqrt(lambda_min/lambda_max) of it is below this",
-           Range::open(0.0, 1.0));
+           "J M^-1 J^T counts as singular when sqrt(lambda_min/lambda_max) of it is below this", Range::open(0.0, 1.0));
   }
 };
 
@@ -47,8 +46,8 @@ class NkInvInertia final : public LocalMethod {
     jl_ = g_.transpose();                                                // A = J L^-T
     const double rcond = lq_.factorise(jl_);
     if (!(rcond >= options_.min_rcond))
-      return StepResult::failure(Status::singular, "J M^-1 J^T is singular (sqrt(lambda_min/lambda_max) = " +
-                                                       format_number(rcond) + ")");
+      return StepResult::failure(Status::singular,
+                                 "J M^-1 J^T is singular (sqrt(lambda_min/lambda_max) = " + format_number(rcond) + ")");
     c_ = s.h;
     llt_.matrixL().solveInPlace(c_);
     const Vector2d rhs = s.b + jl_ * c_;

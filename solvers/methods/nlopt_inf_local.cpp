@@ -13,10 +13,10 @@
 #include <cmath>
 #include <limits>
 
+#include "solvers/backends/nlopt_adapter.hpp"
 #include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
-#include "solvers/backends/nlopt_adapter.hpp"
 
 namespace rrb {
 namespace {
@@ -27,11 +27,11 @@ const ChoiceTable<NloptAlgorithm> kNloptAlgorithms{{"LD_SLSQP", NloptAlgorithm::
 
 struct NloptInfLocalOptions {
   NloptAlgorithm algorithm = NloptAlgorithm::slsqp;  // NLopt algorithm (one that takes equality constraints)
-  double xtol_rel = 1e-12;             // NLopt xtol_rel (tight on purpose: docs/performance-inf-local.md)
-  double ftol_rel = 1e-14;             // NLopt ftol_rel
-  int maxeval = 500;                   // NLopt maxeval per stage (objective evaluations)
-  bool warm_start = true;              // start from the previous stage's solution when it is the better start
-  double min_rcond = 1e-3;             // J counts as singular below this sigma_min / sigma_max
+  double xtol_rel = 1e-12;                           // NLopt xtol_rel (tight on purpose: docs/performance-inf-local.md)
+  double ftol_rel = 1e-14;                           // NLopt ftol_rel
+  int maxeval = 500;                                 // NLopt maxeval per stage (objective evaluations)
+  bool warm_start = true;   // start from the previous stage's solution when it is the better start
+  double min_rcond = 1e-3;  // J counts as singular below this sigma_min / sigma_max
 
   static void declare(OptionBinder<NloptInfLocalOptions>& b) {
     b.choice("algorithm", &NloptInfLocalOptions::algorithm,
@@ -108,7 +108,8 @@ class NloptInfLocal final : public LocalMethod {
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
     const double rcond = lq_.factorise(s.J);
     if (!(rcond >= options_.min_rcond))
-      return StepResult::failure(Status::singular, "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
+      return StepResult::failure(Status::singular,
+                                 "J is singular (sigma_min/sigma_max = " + format_number(rcond) + ")");
     lp_.set_stage(s);
     const auto n = qdd_.size();
     // A feasible start: the minimum-norm acceleration and its peak |tau'| ...
@@ -136,9 +137,8 @@ class NloptInfLocal final : public LocalMethod {
     evaluations_ += out.evaluations;
     if (out.status != Status::ok) return StepResult::failure(out.status, out.message);
     if (!(out.equality_violation <= kTol))
-      return StepResult::failure(Status::not_converged,
-                                 out.message + ", but off the task (|J q_ddot - b| = " +
-                                     format_number((s.J * out.x.head(n) - s.b).norm()) + ")");
+      return StepResult::failure(Status::not_converged, out.message + ", but off the task (|J q_ddot - b| = " +
+                                                            format_number((s.J * out.x.head(n) - s.b).norm()) + ")");
     qdd = out.x.head(n);
     tau.noalias() = s.M * qdd;
     tau += s.h;
@@ -177,7 +177,8 @@ class NloptInfLocal final : public LocalMethod {
 
 }  // namespace
 
-RRB_REGISTER_LOCAL_METHOD(NloptInfLocal, "nlopt-inf-local",
-                          "Local infinity-norm torque minimisation (an LP in q_ddot and t) by NLopt (SLSQP) at each stage");
+RRB_REGISTER_LOCAL_METHOD(
+    NloptInfLocal, "nlopt-inf-local",
+    "Local infinity-norm torque minimisation (an LP in q_ddot and t) by NLopt (SLSQP) at each stage");
 
 }  // namespace rrb

@@ -28,15 +28,15 @@ const ChoiceTable<StepRule> kStepRules{{"min-change", StepRule::min_change}, {"m
 const ChoiceTable<OnNotConverged> kOnNotConverged{{"accept", OnNotConverged::accept}, {"fail", OnNotConverged::fail}};
 
 struct TmaOptions {
-  double r = 0.23;             // band half-width (clearance index) of eq. 12; the paper's value
+  double r = 0.23;  // band half-width (clearance index) of eq. 12; the paper's value
   // Reduction factor per loop iteration (the paper gives none); chosen against the paper's Table 2
   // (docs/methods.md, "The modification loop").
   double k = 0.96;
-  int max_iterations = 200;    // bound of the modification loop (the paper's largest count is 28)
-  int stall_iterations = 20;   // the loop also stops when this many iterations bring it no closer to the band
-  double eps_min = 1e-6;       // below this mean load there is nothing to distribute: minimum-norm, no plan
+  int max_iterations = 200;   // bound of the modification loop (the paper's largest count is 28)
+  int stall_iterations = 20;  // the loop also stops when this many iterations bring it no closer to the band
+  double eps_min = 1e-6;      // below this mean load there is nothing to distribute: minimum-norm, no plan
   PairRule pairs = PairRule::best_rcond;  // rule choosing the d torque pairs of eq. 13 (docs/methods.md)
-  double replan_rcond = 1e-3;  // in the band but eq. 7 this ill-conditioned: re-plan the relations from here
+  double replan_rcond = 1e-3;             // in the band but eq. 7 this ill-conditioned: re-plan the relations from here
   // Which torque the loop modifies: max (the paper's eq. 14: the largest, scaled by k) or worst (the
   // torque farthest outside the band: scaled by k above it, by 1/k below it; but the largest by k
   // whenever the peak has grown past the loop's start, since the band is scale-free and raising
@@ -45,8 +45,8 @@ struct TmaOptions {
   StepRule step = StepRule::min_change;  // eq. 17 for d > 1: min-norm solution, or min-norm change from the iterate
   // accept: keep the loop's best iterate, counted; fail: status not_converged
   OnNotConverged on_not_converged = OnNotConverged::accept;
-  double min_rcond = 1e-3;       // J is singular when sigma_min / sigma_max falls below this (as hs-pinv)
-  double eq7_min_rcond = 1e-5;   // eq. 7 (row-equilibrated) is singular below this reciprocal condition estimate
+  double min_rcond = 1e-3;      // J is singular when sigma_min / sigma_max falls below this (as hs-pinv)
+  double eq7_min_rcond = 1e-5;  // eq. 7 (row-equilibrated) is singular below this reciprocal condition estimate
 
   static void declare(OptionBinder<TmaOptions>& b) {
     b.real("r", &TmaOptions::r, "band half-width: (1-r) eps <= |tau'_i| <= (1+r) eps (eq. 12)", Range::open(0.0, 1.0));
@@ -189,8 +189,7 @@ class Tma final : public LocalMethod {
     const double eps = load_mean(tn);
     if (!(eps > 0.0)) return 0.0;
     double e = 0.0;
-    for (Eigen::Index i = 0; i < tn.size(); ++i)
-      e = std::max(e, std::abs(std::abs(tn[i]) / eps - 1.0) - options_.r);
+    for (Eigen::Index i = 0; i < tn.size(); ++i) e = std::max(e, std::abs(std::abs(tn[i]) / eps - 1.0) - options_.r);
     return e;
   }
 

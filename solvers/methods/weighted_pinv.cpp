@@ -12,14 +12,14 @@ namespace rrb {
 namespace {
 
 struct WeightedPinvOptions {
-  double w = 1.0;            // weight of the two path rows against the n - 1 load rows
-  double min_rcond = 1e-9;   // the stacked system is singular when its rank, at this relative threshold, is below n
+  double w = 1.0;           // weight of the two path rows against the n - 1 load rows
+  double min_rcond = 1e-9;  // the stacked system is singular when its rank, at this relative threshold, is below n
 
   static void declare(OptionBinder<WeightedPinvOptions>& b) {
     b.real("w", &WeightedPinvOptions::w, "weight of the path rows (large: tracking, small: load sharing)",
            Range::positive());
-    b.real("min_rcond", &WeightedPinvOptions::min_rcond,
-           "relative rank threshold of the stacked least-squares system", Range::open(0.0, 1.0));
+    b.real("min_rcond", &WeightedPinvOptions::min_rcond, "relative rank threshold of the stacked least-squares system",
+           Range::open(0.0, 1.0));
   }
 };
 
@@ -67,14 +67,13 @@ class WeightedPinv final : public LocalMethod {
     }
     if (changed) {
       ++sign_changes_;
-      events.push_back({s.t, "sign_change", {{"signs", std::vector<double>(sign_.data(), sign_.data() + sign_.size())}}});
+      events.push_back(
+          {s.t, "sign_change", {{"signs", std::vector<double>(sign_.data(), sign_.data() + sign_.size())}}});
     }
     return {};
   }
 
-  StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
-    return solve(s, qdd, tau);
-  }
+  StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override { return solve(s, qdd, tau); }
 
   nlohmann::json counters() const override { return {{"sign_changes", sign_changes_}}; }
 
@@ -97,8 +96,8 @@ class WeightedPinv final : public LocalMethod {
     // (a complete orthogonal decomposition adds nothing at full rank).
     qr_.compute(A_);
     if (qr_.rank() < n)
-      return StepResult::failure(Status::singular, "the stacked system [w J; L M] has rank " +
-                                                       std::to_string(qr_.rank()) + " < n");
+      return StepResult::failure(Status::singular,
+                                 "the stacked system [w J; L M] has rank " + std::to_string(qr_.rank()) + " < n");
     qr_least_squares(qr_, rhs_, work_, qdd);
     tau.noalias() = s.M * qdd;
     tau += s.h;
