@@ -40,8 +40,9 @@ int cmd_list() {
     std::string line = "  " + name;
     try {
       const Problem p = load_catalogue_problem(name);
-      line += "  (" + std::to_string(p.robot.dof()) + " joints, " + format_number(p.duration) + " s, dt " +
-              format_number(p.dt) + " s)";
+      line += std::string("  (") + (p.robot.planar() ? "planar chain" : "spatial arm") + ", " +
+              std::to_string(p.robot.dof()) + " joints, task of " + std::to_string(p.task_dim()) + " rows, " +
+              format_number(p.duration) + " s, dt " + format_number(p.dt) + " s)";
     } catch (const InputError& e) {
       line += "  [invalid: " + std::string(e.what()) + "]";
     }

@@ -18,6 +18,8 @@ foreach(dir problems solvers bench)
           FILES_MATCHING PATTERN "*.hpp" PATTERN "micro" EXCLUDE PATTERN "suites" EXCLUDE PATTERN "catalogue" EXCLUDE)
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/catalogue/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rrbench/catalogue)
+# The arms' URDF files, which catalogue problems name as ../robots/*.urdf.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/robots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rrbench/robots)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/bench/suites/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rrbench/suites)
 
 set(RRB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rrbench)

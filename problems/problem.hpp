@@ -7,22 +7,32 @@
 #include <string>
 #include <vector>
 
-#include "problems/model/planar_chain.hpp"
+#include "problems/model/robot.hpp"
 #include "problems/path/path.hpp"
 
 namespace rrb {
+
+// What the tip must follow: its point in the plane (m = 2, a planar chain), its point in space
+// (m = 3), or its point and orientation (m = 6, docs/methods.md).
+enum class TaskKind { planar_position, position, pose };
+
+// The task's dimension m: the number of rows of J q_ddot = b.
+inline int task_dim(TaskKind k) { return k == TaskKind::planar_position ? 2 : k == TaskKind::position ? 3 : 6; }
 
 struct Problem {
   std::string name;         // from the file's "name"
   std::string description;  // optional free text, e.g. where a parameter reading comes from
   std::string source;       // the file it was read from
-  PlanarChain robot;
+  Robot robot;
+  TaskKind task = TaskKind::planar_position;
   std::shared_ptr<const Path> path;
   VectorXd q0, qd0;        // rad, rad/s
   double duration = 0.0;   // s, the rollout covers [0, duration]
   double dt = 0.0;         // s, integration step
   nlohmann::json content;  // the parsed file
   std::string sha256;      // of content in canonical form (sorted keys, no spaces)
+
+  int task_dim() const { return rrb::task_dim(task); }
 };
 
 // Tolerance of the start-state check: |f(q0) - X_des(0)| and |J q_dot0 - X_dot_des(0)|.

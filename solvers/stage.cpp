@@ -2,21 +2,46 @@
 
 namespace rrb {
 
-StageData::StageData(const PlanarChain& chain)
-    : q(chain.dof()), qd(chain.dof()), J(2, chain.dof()), M(chain.dof(), chain.dof()), h(chain.dof()) {}
+StageData::StageData(const Problem& p)
+    : m(p.task_dim()),
+      q(p.robot.dof()),
+      qd(p.robot.dof()),
+      J(p.task_dim(), p.robot.dof()),
+      Jdqd(p.task_dim()),
+      b(p.task_dim()),
+      M(p.robot.dof(), p.robot.dof()),
+      h(p.robot.dof()) {
+  des.x.setZero(p.robot.point_dim());
+  des.xd.setZero(p.robot.point_dim());
+  des.xdd.setZero(p.robot.point_dim());
+  x.setZero(p.robot.point_dim());
+}
 
 void evaluate_stage(const Problem& p, double t, int piece, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                    ChainWorkspace& ws, StageData& s) {
+                    RobotWorkspace& ws, StageData& s) {
   s.t = t;
   s.piece = piece;
   s.q = q;
   s.qd = qd;
   s.des = p.path->eval(t, piece);
-  jacobian(p.robot, q, ws, s.J, &s.x);
-  s.Jdqd = jacobian_dot_times_qd(p.robot, q, qd, ws);
+  if (const PlanarChain* c = p.robot.planar()) {
+    Vector2d x;
+    jacobian(*c, q, *ws.planar, s.J, &x);
+    s.x = x;
+    s.Jdqd = jacobian_dot_times_qd(*c, q, qd, *ws.planar);
+    mass_matrix(*c, q, *ws.planar, s.M);
+    bias_forces(*c, q, qd, *ws.planar, s.h);
+  } else {
+    SpatialStage& st = *ws.spatial_stage;
+    evaluate_stage(*p.robot.spatial(), q, qd, *ws.spatial, st);
+    s.x = st.x;
+    s.R = st.R;
+    s.J = st.J.topRows(s.m);  // position: the linear rows; pose: all six
+    s.Jdqd = st.Jdqd.head(s.m);
+    s.M = st.M;
+    s.h = st.h;
+  }
   s.b = s.des.xdd - s.Jdqd;
-  mass_matrix(p.robot, q, ws, s.M);
-  bias_forces(p.robot, q, qd, ws, s.h);
 }
 
 }  // namespace rrb

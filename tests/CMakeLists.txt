@@ -49,3 +49,5 @@ target_link_libraries(test_spatial_kdl PRIVATE ${orocos_kdl_LIBRARIES} urdfdom::
 target_include_directories(test_spatial_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 rrb_add_test(test_bad_urdf test_bad_urdf.cpp)
 rrb_add_test(test_spatial_allocations test_spatial_allocations.cpp)
+# The methods on tasks of m rows and on the arms (the catalogue's spatial problems).
+rrb_add_test(test_spatial_methods test_spatial_methods.cpp)

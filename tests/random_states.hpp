@@ -19,10 +19,10 @@ inline double sigma_ratio(const MatrixXd& A) {
 }
 
 // max_i |tau'_i|, from the definition: tau_i / tau_max_i above zero, tau_i / |tau_min_i| below.
-inline double peak(const PlanarChain& c, const VectorXd& tau) {
+inline double peak(const Robot& r, const VectorXd& tau) {
   double pk = 0;
   for (Eigen::Index i = 0; i < tau.size(); ++i)
-    pk = std::max(pk, tau[i] >= 0 ? tau[i] / c.tau_max[i] : -tau[i] / std::abs(c.tau_min[i]));
+    pk = std::max(pk, tau[i] >= 0 ? tau[i] / r.tau_max()[i] : -tau[i] / std::abs(r.tau_min()[i]));
   return pk;
 }
 
@@ -30,7 +30,7 @@ inline double peak(const PlanarChain& c, const VectorXd& tau) {
 // sigma_min/sigma_max of J at least 1e-2 (well inside the methods' min_rcond = 1e-3).
 class RandomStates {
  public:
-  RandomStates(const Problem& p, unsigned seed) : p_(p), ws_(p.robot), s_(p.robot), rng_(seed) {}
+  RandomStates(const Problem& p, unsigned seed) : p_(p), ws_(p.robot), s_(p), rng_(seed) {}
   const StageData& next() {
     std::uniform_real_distribution<double> u(-1.5, 1.5);
     const int n = p_.robot.dof();
@@ -45,7 +45,7 @@ class RandomStates {
 
  private:
   const Problem& p_;
-  ChainWorkspace ws_;
+  RobotWorkspace ws_;
   StageData s_;
   std::mt19937 rng_;
 };

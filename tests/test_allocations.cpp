@@ -225,7 +225,7 @@ class Stepper {
         m_(m),
         nodes_(rollout_nodes(p)),
         ws_(p.robot),
-        s_(p.robot),
+        s_(p),
         q_(p.q0),
         qd_(p.qd0),
         a1_(n()),
@@ -277,7 +277,7 @@ class Stepper {
   const Problem& p_;
   LocalMethod& m_;
   std::vector<double> nodes_;
-  ChainWorkspace ws_;
+  RobotWorkspace ws_;
   StageData s_;
   EventLog events_;
   VectorXd q_, qd_, a1_, a2_, a3_, a4_, tau_, tau_stage_, qs_, qds_;

@@ -53,16 +53,16 @@ TEST_P(Generated, LoadsWithTheDescribedArmAndStartOnThePath) {
   const Problem p = generate_chain(n);  // throws an InputError if the loader refuses it
   EXPECT_EQ(p.name, "chain-" + std::to_string(n) + "-gen");
   ASSERT_EQ(p.robot.dof(), n);
-  EXPECT_EQ(p.robot.gravity, Vector2d(0.0, -9.81));
+  EXPECT_EQ(p.robot.planar()->gravity, Vector2d(0.0, -9.81));
   double reach = 0.0, mass = 0.0;
   for (int i = 0; i < n; ++i) {
-    const Link& l = p.robot.links[i];
+    const Link& l = p.robot.planar()->links[i];
     reach += l.length;
     mass += l.mass;
     EXPECT_DOUBLE_EQ(l.com, 0.5 * l.length);
     EXPECT_NEAR(l.inertia, l.mass * l.length * l.length / 12.0, 1e-15);
     if (i > 0) {  // tapering towards the tip
-      const Link& prev = p.robot.links[i - 1];
+      const Link& prev = p.robot.planar()->links[i - 1];
       EXPECT_LT(l.length, prev.length);
       EXPECT_LT(l.mass, prev.mass);
       EXPECT_LT(l.inertia, prev.inertia);
@@ -70,21 +70,21 @@ TEST_P(Generated, LoadsWithTheDescribedArmAndStartOnThePath) {
   }
   EXPECT_NEAR(reach, 2.0, 1e-12);
   EXPECT_NEAR(mass, 10.0, 1e-12);
-  EXPECT_NEAR(p.robot.links[n - 1].length / p.robot.links[0].length, 0.5, 1e-12);
+  EXPECT_NEAR(p.robot.planar()->links[n - 1].length / p.robot.planar()->links[0].length, 0.5, 1e-12);
 
   // Start exactly on the path and at rest, as is the path.
   const PathPoint start = p.path->eval(0.0);
-  EXPECT_LT((tip(p.robot, p.q0) - start.x).norm(), 1e-12);
+  EXPECT_LT((tip(*p.robot.planar(), p.q0) - start.x).norm(), 1e-12);
   EXPECT_EQ(p.qd0, VectorXd::Zero(n));
   EXPECT_LT(start.xd.norm(), 1e-15);
 
   // Limits 1.5 times the static torque at the start (rounded to 3 digits), and the end of the path
   // is its start (one revolution).
-  const VectorXd g = static_torque(p.robot, p.q0);
+  const VectorXd g = static_torque(*p.robot.planar(), p.q0);
   for (int i = 0; i < n; ++i) {
     EXPECT_GT(g[i], 0.0) << "joint " << i;  // the curl holds every joint on the same side
-    EXPECT_NEAR(p.robot.tau_max[i] / (1.5 * g[i]), 1.0, 5e-3) << "joint " << i;
-    EXPECT_EQ(p.robot.tau_min[i], -p.robot.tau_max[i]);
+    EXPECT_NEAR(p.robot.planar()->tau_max[i] / (1.5 * g[i]), 1.0, 5e-3) << "joint " << i;
+    EXPECT_EQ(p.robot.planar()->tau_min[i], -p.robot.planar()->tau_max[i]);
   }
   EXPECT_LT((p.path->eval(p.duration).x - start.x).norm(), 1e-12);
 
@@ -98,7 +98,7 @@ TEST_P(Generated, LoadsWithTheDescribedArmAndStartOnThePath) {
 TEST_P(Generated, EveryNodeOfThePathIsWellInsideTheReach) {
   const Problem p = generate_chain(GetParam());
   double reach = 0.0, longest = 0.0;
-  for (const Link& l : p.robot.links) {
+  for (const Link& l : p.robot.planar()->links) {
     reach += l.length;
     longest = std::max(longest, l.length);
   }
@@ -126,7 +126,7 @@ TEST_P(Generated, HsPinvTracksThePath) {
   double worst = 0.0;
   for (std::size_t k = 0; k < r.series.t.size(); ++k) {
     const VectorXd q = r.series.q.col(static_cast<Eigen::Index>(k));
-    worst = std::max(worst, (tip(p.robot, q) - p.path->eval(r.series.t[k]).x).norm());
+    worst = std::max(worst, (tip(*p.robot.planar(), q) - p.path->eval(r.series.t[k]).x).norm());
   }
   EXPECT_LT(worst, 1e-8);
   EXPECT_NEAR(worst, r.summary.path_error_max, 1e-12);

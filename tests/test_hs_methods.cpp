@@ -43,8 +43,8 @@ TorqueObjective min_torque_objective(const Problem& p) {
   return {VectorXd::Ones(n), VectorXd::Zero(n)};
 }
 TorqueObjective range_objective(const Problem& p) {
-  const VectorXd& hi = p.robot.tau_max;
-  const VectorXd& lo = p.robot.tau_min;
+  const VectorXd& hi = p.robot.planar()->tau_max;
+  const VectorXd& lo = p.robot.planar()->tau_min;
   TorqueObjective o;
   o.c = (hi + lo) / 2;
   o.w = VectorXd::Ones(hi.size()).cwiseQuotient((hi - lo) / 2);
@@ -112,7 +112,7 @@ struct Case {
 // is not zero, and tau_half is not proportional to tau_max (so W changes shape, not just scale).
 Problem with_asymmetric_limits(Problem p) {
   const int n = p.robot.dof();
-  for (int i = 0; i < n; ++i) p.robot.tau_min[i] = -(0.3 + 0.9 * i / (n - 1)) * p.robot.tau_max[i];
+  for (int i = 0; i < n; ++i) p.robot.planar()->tau_min[i] = -(0.3 + 0.9 * i / (n - 1)) * p.robot.planar()->tau_max[i];
   return p;
 }
 
@@ -218,7 +218,7 @@ TEST(HsMinTorqueRange, AsymmetricLimitsMoveTheOptimumAndMatchTheirKkt) {
   for (const char* problem : {"paper-3r", "chain-4-gravity", "chain-8-gravity"}) {
     const Problem p = load_catalogue_problem(problem);
     const Problem pa = with_asymmetric_limits(p);
-    ASSERT_GT((pa.robot.tau_min - p.robot.tau_min).norm(), 0.0);
+    ASSERT_GT((pa.robot.planar()->tau_min - p.robot.planar()->tau_min).norm(), 0.0);
     MadeMethod sym = make("hs-min-torque-range", p);
     MadeMethod asym = make("hs-min-torque-range", pa);
     RandomStates states(p, 23);  // the model is the same; only the limits differ
@@ -243,8 +243,8 @@ TEST(HsMinTorqueRange, AsymmetricLimitsMoveTheOptimumAndMatchTheirKkt) {
 TEST(HsMinTorqueRange, EqualSymmetricLimitsGiveTheMinimumTorque) {
   // W = I / tau_half with one tau_half and c = 0: the same minimiser as |tau|^2.
   Problem p = load_catalogue_problem("chain-8-gravity");
-  p.robot.tau_max.setConstant(7.0);
-  p.robot.tau_min = -p.robot.tau_max;
+  p.robot.planar()->tau_max.setConstant(7.0);
+  p.robot.planar()->tau_min = -p.robot.planar()->tau_max;
   MadeMethod range = make("hs-min-torque-range", p);
   MadeMethod plain = make("hs-min-torque", p);
   RandomStates states(p, 3);
@@ -310,8 +310,8 @@ TEST(HsMethods, StretchedArmIsSingular) {
   for (const char* problem : {"paper-3r", "chain-4-gravity", "chain-8-gravity"}) {
     const Problem p = load_catalogue_problem(problem);
     const int n = p.robot.dof();
-    ChainWorkspace ws(p.robot);
-    StageData s(p.robot);
+    RobotWorkspace ws(p.robot);
+    StageData s(p);
     std::mt19937 rng(29);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const VectorXd qd = VectorXd::NullaryExpr(n, [&](Eigen::Index) { return u(rng); });
@@ -332,8 +332,8 @@ TEST(HsMethods, NearlyStretchedArmFollowsTheThresholdOption) {
   for (const char* problem : {"paper-3r", "chain-4-gravity", "chain-8-gravity"}) {
     const Problem p = load_catalogue_problem(problem);
     const int n = p.robot.dof();
-    ChainWorkspace ws(p.robot);
-    StageData s(p.robot);
+    RobotWorkspace ws(p.robot);
+    StageData s(p);
     VectorXd q(n);
     for (int i = 0; i < n; ++i) q[i] = (i % 2 ? -1e-6 : 2e-6);
     evaluate_stage(p, 0.3, 0, q, VectorXd::Zero(n), ws, s);

@@ -102,7 +102,7 @@ FdCheck check_derivatives(const Transcription& tr, const VectorXd& x) {
 // Asymmetric limits tau_min_i = -f_i tau_max_i, f from 0.3 to 1.2: the sign-dependent rows matter.
 Problem with_asymmetric_limits(Problem p) {
   const int n = p.robot.dof();
-  for (int i = 0; i < n; ++i) p.robot.tau_min[i] = -(0.3 + 0.9 * i / (n - 1)) * p.robot.tau_max[i];
+  for (int i = 0; i < n; ++i) p.robot.planar()->tau_min[i] = -(0.3 + 0.9 * i / (n - 1)) * p.robot.planar()->tau_max[i];
   return p;
 }
 
@@ -342,9 +342,9 @@ TEST(InfGlobalPaper, SlowingThePathByCDividesThePeakByCSquared) {
 TEST(InfGlobalAnalytic, TwoLinkArmOnACircleAtConstantRate) {
   Problem p;
   p.name = "2r-circle";
-  p.robot.links = {{2.0, 1.0, 0.5, 2.0 / 12.0}, {1.5, 0.8, 0.4, 1.5 * 0.64 / 12.0}};
-  p.robot.tau_max = Eigen::Vector2d(5.0, 2.0);
-  p.robot.tau_min = -p.robot.tau_max;
+  p.robot.planar()->links = {{2.0, 1.0, 0.5, 2.0 / 12.0}, {1.5, 0.8, 0.4, 1.5 * 0.64 / 12.0}};
+  p.robot.planar()->tau_max = Eigen::Vector2d(5.0, 2.0);
+  p.robot.planar()->tau_min = -p.robot.planar()->tau_max;
   const double r = 1.2, theta0 = 0.3, duration = 1.0, revolutions = 0.25;
   const double omega = 2 * std::numbers::pi * revolutions / duration;
   p.path =
@@ -358,8 +358,8 @@ TEST(InfGlobalAnalytic, TwoLinkArmOnACircleAtConstantRate) {
   const double tau2 = 1.5 * l1 * 0.4 * std::sin(q2) * omega * omega;
   const double expected = std::abs(tau2) / 2.0;
 
-  ChainWorkspace ws(p.robot);
-  ASSERT_LT((end_effector(p.robot, p.q0, ws) - p.path->eval(0.0).x).norm(), 1e-12);
+  RobotWorkspace ws(p.robot);
+  ASSERT_LT((end_effector(*p.robot.planar(), p.q0, *ws.planar) - p.path->eval(0.0).x).norm(), 1e-12);
   // Through the runner, N = 20, initialised from hs-min-torque-range's rollout (J is square here,
   // so every exact local method gives the same trajectory).
   const nlohmann::json res =
@@ -393,24 +393,24 @@ TEST(InfGlobalAnalytic, TwoLinkArmOnACircleAtConstantRate) {
 TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
   Problem p;
   p.name = "3r-hold";
-  p.robot.links = {{4.0, 0.6, 0.3, 0.12}, {3.0, 0.5, 0.25, 0.0625}, {2.0, 0.4, 0.2, 2.0 * 0.16 / 12}};
-  p.robot.gravity = Eigen::Vector2d(0.0, -9.81);
+  p.robot.planar()->links = {{4.0, 0.6, 0.3, 0.12}, {3.0, 0.5, 0.25, 0.0625}, {2.0, 0.4, 0.2, 2.0 * 0.16 / 12}};
+  p.robot.planar()->gravity = Eigen::Vector2d(0.0, -9.81);
   p.q0 = Vector3d(60.0, -30.0, -40.0) * std::numbers::pi / 180.0;
   p.qd0 = Vector3d::Zero();
   p.duration = 1.0;
   p.dt = 0.01;
-  ChainWorkspace ws(p.robot);
-  const Vector2d x0 = end_effector(p.robot, p.q0, ws);
+  RobotWorkspace ws(p.robot);
+  const Vector2d x0 = end_effector(*p.robot.planar(), p.q0, *ws.planar);
   p.path = std::make_shared<PiecewisePolynomialPath>(
-      std::vector<PiecewisePolynomialPath::Segment>{{0.0, p.duration, {x0.x()}, {x0.y()}}});
+      std::vector<PiecewisePolynomialPath::Segment>{{0.0, p.duration, {x0.x()}, {x0.y()}, {}}});
 
   VectorXd g(3);
-  bias_forces(p.robot, p.q0, p.qd0, ws, g);
+  bias_forces(*p.robot.planar(), p.q0, p.qd0, *ws.planar, g);
   Matrix2Xd J(2, 3);
-  jacobian(p.robot, p.q0, ws, J);
+  jacobian(*p.robot.planar(), p.q0, *ws.planar, J);
   const Vector3d z = Vector3d(J.row(0).transpose()).cross(Vector3d(J.row(1).transpose())).normalized();
   MatrixXd M(3, 3);
-  mass_matrix(p.robot, p.q0, ws, M);
+  mass_matrix(*p.robot.planar(), p.q0, *ws.planar, M);
   const Vector3d w = M * z;
   int a = -1, b = -1;
   for (int i = 0; i < 3; ++i)
@@ -419,11 +419,11 @@ TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
   ASSERT_GE(a, 0) << "the configuration needs two joints whose loads move oppositely with alpha";
   const int c = 3 - a - b;
   ASSERT_GT(std::abs(g[c]), 1e-3);
-  p.robot.tau_max = Vector3d::Zero();
-  p.robot.tau_max[a] = std::abs(g[a]);
-  p.robot.tau_max[b] = std::abs(g[b]);
-  p.robot.tau_max[c] = 2 * std::abs(g[c]);
-  p.robot.tau_min = -p.robot.tau_max;
+  p.robot.planar()->tau_max = Vector3d::Zero();
+  p.robot.planar()->tau_max[a] = std::abs(g[a]);
+  p.robot.planar()->tau_max[b] = std::abs(g[b]);
+  p.robot.planar()->tau_max[c] = 2 * std::abs(g[c]);
+  p.robot.planar()->tau_min = -p.robot.planar()->tau_max;
 
   // Through the runner with the default init. (Measured: hs-min-torque-range's self-motion falls
   // under gravity and diverges, whiplash, so the method falls back to hs-pinv, which holds still.)
@@ -455,7 +455,7 @@ TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
     VectorXd qk = p.q0 + 0.4 * std::pow(std::sin(std::numbers::pi * t / p.duration), 2) * z;
     for (int it = 0; it < 20; ++it) {  // onto the path by minimum-norm Gauss-Newton steps
       Vector2d xk;
-      jacobian(p.robot, qk, ws, J, &xk);
+      jacobian(*p.robot.planar(), qk, *ws.planar, J, &xk);
       qk += J.transpose() * (J * J.transpose()).lu().solve(x0 - xk);
     }
     q.col(k) = qk;

@@ -66,8 +66,9 @@ double null_space_reference(const Problem& p, const StageData& s) {
   double S = INFINITY;
   for (int i = 0; i < 3; ++i)
     if (std::abs(c[i]) > 0)
-      S = std::min(S,
-                   (f0 * std::max(p.robot.tau_max[i], std::abs(p.robot.tau_min[i])) + std::abs(a[i])) / std::abs(c[i]));
+      S = std::min(
+          S, (f0 * std::max(p.robot.planar()->tau_max[i], std::abs(p.robot.planar()->tau_min[i])) + std::abs(a[i])) /
+                 std::abs(c[i]));
   EXPECT_TRUE(std::isfinite(S));
   const int points = 20001;
   const double h = 2 * S / (points - 1);
@@ -110,7 +111,7 @@ double vertex_enumeration_reference(const Problem& p, const StageData& s, int* v
   MatrixXd G(2 * n, n + 1);  // G x <= g
   VectorXd g(2 * n);
   for (int i = 0; i < n; ++i) {
-    const double up = p.robot.tau_max[i], down = std::abs(p.robot.tau_min[i]);
+    const double up = p.robot.planar()->tau_max[i], down = std::abs(p.robot.planar()->tau_min[i]);
     G.row(i) << s.M.row(i) / up, -1.0;  // (M_i x + h_i) / tau_max_i <= t
     g[i] = -s.h[i] / up;
     G.row(n + i) << -s.M.row(i) / down, -1.0;  // -(M_i x + h_i) / |tau_min_i| <= t
@@ -287,8 +288,8 @@ TEST(InfLocal, StraightArmIsSingularForBoth) {
   for (const char* name : kProblems) {
     const Problem p = load_catalogue_problem(name);
     const int n = p.robot.dof();
-    ChainWorkspace ws(p.robot);
-    StageData s(p.robot);
+    RobotWorkspace ws(p.robot);
+    StageData s(p);
     evaluate_stage(p, 0.3, 0, VectorXd::Zero(n), VectorXd::Constant(n, 0.2), ws, s);
     for (const char* method : kInf) {
       MadeMethod m = make(method, p);
@@ -306,8 +307,8 @@ TEST(InfLocal, NloptWarmStartsAlongARolloutLikeSequence) {
   const Problem p = load_catalogue_problem("chain-8-gravity");
   const int n = p.robot.dof();
   MadeMethod warm = make("nlopt-inf-local", p), cold = make("nlopt-inf-local", p, {{"warm_start", "false"}});
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   VectorXd q = p.q0, qd = VectorXd::Constant(n, 0.1);
   for (int k = 0; k < 20; ++k) {
     q += VectorXd::Constant(n, 1e-3);

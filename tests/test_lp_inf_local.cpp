@@ -124,7 +124,7 @@ double vertex_enumeration_reference(const Problem& p, const StageData& s, int* v
   MatrixXd G(2 * n, n + 1);  // G x <= g
   VectorXd g(2 * n);
   for (int i = 0; i < n; ++i) {
-    const double up = p.robot.tau_max[i], down = std::abs(p.robot.tau_min[i]);
+    const double up = p.robot.planar()->tau_max[i], down = std::abs(p.robot.planar()->tau_min[i]);
     G.row(i) << s.M.row(i) / up, -1.0;
     g[i] = -s.h[i] / up;
     G.row(n + i) << -s.M.row(i) / down, -1.0;
@@ -227,7 +227,7 @@ Certificate duality_certificate(const Problem& p, const StageData& s, const Vect
   for (int k = 0; k < 2 * n; ++k) {
     const int i = k % n;
     const double sign = k < n ? 1.0 : -1.0;
-    const double limit = k < n ? p.robot.tau_max[i] : std::abs(p.robot.tau_min[i]);
+    const double limit = k < n ? p.robot.planar()->tau_max[i] : std::abs(p.robot.planar()->tau_min[i]);
     const double value = sign * (s.M.row(i).dot(qdd) + s.h[i]) / limit;  // tau'_i on that side
     if (std::abs(value - t) > 1e-9 * std::max(1.0, t)) continue;
     if (++active > n - 1) return {};
@@ -252,10 +252,10 @@ Certificate duality_certificate(const Problem& p, const StageData& s, const Vect
 // links of 0.1 m, limits falling from base to tip.
 Problem long_chain(int n) {
   Problem p = load_catalogue_problem("chain-8-gravity");
-  p.robot.links.assign(static_cast<std::size_t>(n), Link{0.5, 0.1, 0.05, 0.5 * 0.1 * 0.1 / 12});
-  p.robot.tau_max.resize(n);
-  for (int i = 0; i < n; ++i) p.robot.tau_max[i] = 0.5 + 0.25 * (n - i);
-  p.robot.tau_min = -0.8 * p.robot.tau_max;  // asymmetric
+  p.robot.planar()->links.assign(static_cast<std::size_t>(n), Link{0.5, 0.1, 0.05, 0.5 * 0.1 * 0.1 / 12});
+  p.robot.planar()->tau_max.resize(n);
+  for (int i = 0; i < n; ++i) p.robot.planar()->tau_max[i] = 0.5 + 0.25 * (n - i);
+  p.robot.planar()->tau_min = -0.8 * p.robot.planar()->tau_max;  // asymmetric
   p.q0 = VectorXd::Constant(n, 0.1);
   p.qd0 = VectorXd::Zero(n);
   return p;
@@ -412,7 +412,7 @@ Degenerate all_joints_at_the_peak(const Problem& p, const StageData& base, std::
   VectorXd sign(n), limit(n);
   for (int i = 0; i < n; ++i) {
     sign[i] = u(rng) >= 0 ? 1.0 : -1.0;
-    limit[i] = sign[i] > 0 ? p.robot.tau_max[i] : std::abs(p.robot.tau_min[i]);
+    limit[i] = sign[i] > 0 ? p.robot.planar()->tau_max[i] : std::abs(p.robot.planar()->tau_min[i]);
   }
   const VectorXd v = d.s.M.transpose() * sign.cwiseQuotient(limit) / n;
   d.s.J.row(0) = v.transpose() * (base.J.row(0).norm() / v.norm());
@@ -494,12 +494,13 @@ TEST(LpInfLocal, TwoJointsTieAtTheColdStart) {
       const VectorXd q0 = Jd.completeOrthogonalDecomposition().pseudoInverse() * s.b;
       const VectorXd tau0 = s.M * q0 + s.h;
       VectorXd tn(n);
-      for (int i = 0; i < n; ++i) tn[i] = tau0[i] >= 0 ? tau0[i] / p.robot.tau_max[i] : tau0[i] / -p.robot.tau_min[i];
+      for (int i = 0; i < n; ++i)
+        tn[i] = tau0[i] >= 0 ? tau0[i] / p.robot.planar()->tau_max[i] : tau0[i] / -p.robot.planar()->tau_min[i];
       Eigen::Index top = 0;
       tn.cwiseAbs().maxCoeff(&top);
       const int other = static_cast<int>((top + 1 + trial % (n - 1)) % n);
       // Put joint `other` at -|tau'_top| (the opposite side: both of its rows are candidates).
-      const double target = -std::abs(tn[top]) * std::abs(p.robot.tau_min[other]);
+      const double target = -std::abs(tn[top]) * std::abs(p.robot.planar()->tau_min[other]);
       s.h[other] += target - tau0[other];
       const std::string what = std::string(name) + " trial " + std::to_string(trial);
       MadeMethod m = make("lp-inf-local", p);
@@ -520,8 +521,8 @@ TEST(LpInfLocal, SingularJacobianIsAStatus) {
   for (const char* name : kProblems) {
     const Problem p = load_catalogue_problem(name);
     const int n = p.robot.dof();
-    ChainWorkspace ws(p.robot);
-    StageData s(p.robot);
+    RobotWorkspace ws(p.robot);
+    StageData s(p);
     evaluate_stage(p, 0.3, 0, VectorXd::Zero(n), VectorXd::Constant(n, 0.2), ws, s);  // the straight arm
     MadeMethod m = make("lp-inf-local", p);
     Evaluated e;
@@ -534,8 +535,8 @@ TEST(LpInfLocal, SingularJacobianIsAStatus) {
 TEST(LpInfLocal, MinRcondIsTheThresholdOnSigmaMinOverSigmaMax) {
   // Nearly straight: sigma_min / sigma_max of J between 1e-3 and 1e-1.
   const Problem p = load_catalogue_problem("paper-3r");
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   evaluate_stage(p, 0.3, 0, Eigen::Vector3d(0.3, 0.05, 0.05), Eigen::Vector3d(0.1, 0.1, 0.1), ws, s);
   const double r = sigma_ratio(s.J);
   ASSERT_GT(r, 1e-3);
@@ -594,7 +595,7 @@ void fill_small_lp(const Problem& p, const StageData& s, SmallLp& lp) {
   lp.c.setZero();
   lp.c[n] = 1.0;
   for (int i = 0; i < n; ++i) {
-    const double up = p.robot.tau_max[i], down = std::abs(p.robot.tau_min[i]);
+    const double up = p.robot.planar()->tau_max[i], down = std::abs(p.robot.planar()->tau_min[i]);
     lp.G.row(i) << s.M.row(i) / up, -1.0;
     lp.g[i] = -s.h[i] / up;
     lp.G.row(n + i) << -s.M.row(i) / down, -1.0;
@@ -702,7 +703,7 @@ std::vector<int> active_rows(const Problem& p, const StageData& s, const VectorX
   std::vector<int> rows;
   for (int k = 0; k < 2 * n; ++k) {
     const int i = k % n;
-    const double v = k < n ? tau[i] / p.robot.tau_max[i] : -tau[i] / std::abs(p.robot.tau_min[i]);
+    const double v = k < n ? tau[i] / p.robot.planar()->tau_max[i] : -tau[i] / std::abs(p.robot.planar()->tau_min[i]);
     if (std::abs(v - t) <= 1e-9 * std::max(1.0, t)) rows.push_back(k);
   }
   return rows;
@@ -719,7 +720,7 @@ bool vertex_infeasible(const Problem& p, const StageData& s, const std::vector<i
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const int k = rows[r], i = k % n;
     const double sign = k < n ? 1.0 : -1.0;
-    const double limit = k < n ? p.robot.tau_max[i] : std::abs(p.robot.tau_min[i]);
+    const double limit = k < n ? p.robot.planar()->tau_max[i] : std::abs(p.robot.planar()->tau_min[i]);
     B.row(2 + static_cast<Eigen::Index>(r)) << sign * s.M.row(i) / limit, -1.0;
     rhs[2 + static_cast<Eigen::Index>(r)] = -sign * s.h[i] / limit;
   }
@@ -806,8 +807,8 @@ TEST(LpInfLocal, FewPivotsASolveAlongARolloutAtN7) {
   const RunRecord r = rollout(p, *hs.method, o);
   const int nodes = static_cast<int>(r.series.t.size());
   ASSERT_GE(nodes, 200) << r.message;
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   MadeMethod warm = make("lp-inf-local", p), cold = make("lp-inf-local", p, {{"warm_start", "false"}});
   const int first = 0;
   std::vector<int> previous;
@@ -845,8 +846,8 @@ TEST(LpInfLocal, EvaluateDoesNotAllocate) {
       // States along a short path-like sequence and unrelated ones (cold fallbacks), made first.
       std::vector<StageData> seq;
       RandomStates states(p, 31);
-      ChainWorkspace ws(p.robot);
-      StageData s(p.robot);
+      RobotWorkspace ws(p.robot);
+      StageData s(p);
       VectorXd q = states.next().q, qd = VectorXd::Constant(n, 0.1);
       for (int k = 0; k < 20; ++k) {
         q += VectorXd::Constant(n, 1e-3);

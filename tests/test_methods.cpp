@@ -86,8 +86,8 @@ TEST(WeightedPinv, SolvesTheStackedSystemOfEquation11) {
   // Independent reference: the same rows built here, solved by SVD.
   const Problem p = load_catalogue_problem("chain-4-gravity");
   const int n = p.robot.dof();
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   for (double w : {0.5, 2.0, 10.0}) {
     MadeMethod m = method_registry().make("weighted-pinv", {{"w", std::to_string(w)}});
     m.method->reset(p);
@@ -106,8 +106,8 @@ TEST(WeightedPinv, SolvesTheStackedSystemOfEquation11) {
     for (int i = 0; i + 1 < n; ++i) {
       Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n);
       const double si = tmn[i] < 0 ? -1 : 1, sj = tmn[i + 1] < 0 ? -1 : 1;
-      row[i] = si / (si > 0 ? p.robot.tau_max[i] : -p.robot.tau_min[i]);
-      row[i + 1] = -sj / (sj > 0 ? p.robot.tau_max[i + 1] : -p.robot.tau_min[i + 1]);
+      row[i] = si / (si > 0 ? p.robot.planar()->tau_max[i] : -p.robot.planar()->tau_min[i]);
+      row[i + 1] = -sj / (sj > 0 ? p.robot.planar()->tau_max[i + 1] : -p.robot.planar()->tau_min[i + 1]);
       A.row(2 + i) = row * s.M;
       rhs[2 + i] = -row.dot(s.h);
     }

@@ -18,8 +18,8 @@ TEST(NkInvInertia, MatchesTheKktSolution) {
     const int n = p.robot.dof();
     MadeMethod m = method_registry().make("nk-inv-inertia", {});
     m.method->reset(p);
-    ChainWorkspace ws(p.robot);
-    StageData s(p.robot);
+    RobotWorkspace ws(p.robot);
+    StageData s(p);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-1.2, 1.2);
     double worst = 0;

@@ -26,8 +26,8 @@ void expect_derivatives(const Path& path, double tol) {
 }
 
 TEST(Paths, PiecewisePolynomialDerivativesAndPieces) {
-  PiecewisePolynomialPath path(
-      {{0.0, 1.0, {1.0, 2.0, -0.5, 0.25}, {0.0, 0.0, 3.0}}, {1.0, 2.5, {2.75, 1.75, 0.0, 0.0}, {0.0, 6.0, -3.0, 1.0}}});
+  PiecewisePolynomialPath path({{0.0, 1.0, {1.0, 2.0, -0.5, 0.25}, {0.0, 0.0, 3.0}, {}},
+                                {1.0, 2.5, {2.75, 1.75, 0.0, 0.0}, {0.0, 6.0, -3.0, 1.0}, {}}});
   expect_derivatives(path, 1e-8);
   EXPECT_EQ(path.num_pieces(), 2);
   EXPECT_EQ(path.piece_at(0.0), 0);
@@ -79,8 +79,9 @@ TEST(Paths, CircleStaysOnItsCircle) {
   expect_derivatives(path, 1e-7);
   for (int i = 0; i <= 40; ++i) {
     const PathPoint p = path.eval(0.1 * i);
-    EXPECT_NEAR((p.x - c).norm(), r, 1e-15);
-    EXPECT_NEAR((p.x - c).dot(p.xd), 0.0, 1e-14);  // velocity tangent
+    const Eigen::Vector2d x = p.x, v = p.xd;
+    EXPECT_NEAR((x - c).norm(), r, 1e-15);
+    EXPECT_NEAR((x - c).dot(v), 0.0, 1e-14);  // velocity tangent
   }
   EXPECT_LT((path.eval(0.0).x - (c + r * Eigen::Vector2d(0.5, std::sqrt(3.0) / 2))).norm(), 1e-15);
   // 1.5 revolutions end diametrically opposite the start.

@@ -43,10 +43,10 @@ TEST(Problem, IssueFormatLoads) {
   const Problem p = parse_problem(issue_example(), "example.json");
   EXPECT_EQ(p.name, "example");
   ASSERT_EQ(p.robot.dof(), 3);
-  EXPECT_DOUBLE_EQ(p.robot.gravity.y(), -9.81);
-  EXPECT_DOUBLE_EQ(p.robot.links[2].inertia, 0.8333);
+  EXPECT_DOUBLE_EQ(p.robot.planar()->gravity.y(), -9.81);
+  EXPECT_DOUBLE_EQ(p.robot.planar()->links[2].inertia, 0.8333);
   EXPECT_NEAR(p.q0[1], -135.0 * std::numbers::pi / 180.0, 1e-15);
-  EXPECT_EQ(p.robot.tau_min, -p.robot.tau_max);  // symmetric when tau_min is absent
+  EXPECT_EQ(p.robot.planar()->tau_min, -p.robot.planar()->tau_max);  // symmetric when tau_min is absent
   // "q" in radians gives the same problem.
   json j = issue_example();
   j["initial"].erase("q_deg");
@@ -58,9 +58,9 @@ TEST(Problem, PaperProblemMatchesMethodsPage) {
   const Problem p = load_catalogue_problem("paper-3r");
   const double T = std::sqrt(0.2), s2 = std::sqrt(2.0);
   EXPECT_NEAR(p.duration, 2 * T, 1e-12);
-  EXPECT_EQ(p.robot.tau_max, Eigen::Vector3d(54, 24, 6));
-  EXPECT_EQ(p.robot.gravity, Eigen::Vector2d::Zero());
-  for (const Link& l : p.robot.links) {
+  EXPECT_EQ(p.robot.planar()->tau_max, Eigen::Vector3d(54, 24, 6));
+  EXPECT_EQ(p.robot.planar()->gravity, Eigen::Vector2d::Zero());
+  for (const Link& l : p.robot.planar()->links) {
     EXPECT_EQ(l.mass, 10.0);
     EXPECT_EQ(l.length, 1.0);
     EXPECT_NEAR(l.inertia, 10.0 / 12.0, 1e-15);
@@ -82,17 +82,30 @@ TEST(Problem, PaperProblemMatchesMethodsPage) {
 
 TEST(Problem, EveryCatalogueProblemLoadsAndStartsOnItsPath) {
   const auto names = catalogue_names();
-  for (const char* must : {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity"})
+  for (const char* must :
+       {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity", "panda-line", "iiwa-line"})
     EXPECT_NE(std::find(names.begin(), names.end(), must), names.end()) << must;
   for (const auto& name : names) {
     const Problem p = load_catalogue_problem(name);
     EXPECT_EQ(p.name, name);
-    ChainWorkspace ws(p.robot);
-    EXPECT_LT((end_effector(p.robot, p.q0, ws) - p.path->eval(0).x).norm(), kStartTolerance);
+    RobotWorkspace ws(p.robot);
+    PointVector x0;
+    tip_point(p.robot, p.q0, ws, x0);
+    EXPECT_LT((x0 - p.path->eval(0).x).norm(), kStartTolerance);
   }
   EXPECT_GE(load_catalogue_problem("long-3r-circles").duration, 5.0);
   EXPECT_EQ(load_catalogue_problem("chain-8-gravity").robot.dof(), 8);
-  EXPECT_NE(load_catalogue_problem("chain-4-gravity").robot.gravity.norm(), 0.0);
+  EXPECT_NE(load_catalogue_problem("chain-4-gravity").robot.planar()->gravity.norm(), 0.0);
+  for (const char* arm : {"panda-line", "iiwa-line"}) {
+    const Problem p = load_catalogue_problem(arm);
+    ASSERT_TRUE(p.robot.spatial()) << arm;
+    EXPECT_EQ(p.robot.dof(), 7) << arm;
+    EXPECT_EQ(p.task_dim(), 3) << arm;
+    EXPECT_NEAR(p.robot.spatial()->gravity.z(), -9.81, 1e-12) << arm;
+    // The start is well inside every joint range.
+    EXPECT_TRUE(((p.q0 - p.robot.q_min()).array() > 0.1).all()) << arm;
+    EXPECT_TRUE(((p.robot.q_max() - p.q0).array() > 0.1).all()) << arm;
+  }
 }
 
 TEST(Problem, Sha256IsOfTheContent) {
@@ -167,6 +180,67 @@ TEST(Problem, BadInputNamesFileAndField) {
     EXPECT_NE(msg.find("expected"), std::string::npos) << msg;
     EXPECT_NE(msg.find("found"), std::string::npos) << msg;
   }
+}
+
+// A spatial arm's problem file: the URDF robot, the task and 3-D paths, each bad field named. The
+// problem is the catalogue's panda-line, read as the catalogue file (its URDF named relative to it).
+TEST(Problem, SpatialArmBadInputNamesFileAndField) {
+  const std::string file = catalogue_dir() + "/panda-line.json";
+  const json good = read_json_file(file);
+  ASSERT_NO_THROW(parse_problem(good, file));
+  const std::vector<BadCase> cases = {
+      {"no such URDF", [](json& j) { j["robot"]["file"] = "../robots/no-such.urdf"; }, ""},
+      {"unknown tip link", [](json& j) { j["robot"]["tip"] = "panda_hand"; }, ""},
+      {"gravity of two coordinates",
+       [](json& j) {
+         j["robot"]["gravity"] = {0, -9.81};
+       },
+       "/robot/gravity"},
+      {"unknown task", [](json& j) { j["task"] = "orientation"; }, "/task"},
+      {"planar line on a spatial arm",
+       [](json& j) {
+         j["path"]["start"] = {0.25, -0.17};
+       },
+       "/path/start"},
+      {"start off the path", [](json& j) { j["initial"]["q"][0] = -0.5; }, "/initial/q"},
+      {"circle without its plane",
+       [](json& j) {
+         j["path"] = {{"type", "circle"}, {"centre", {0.3, 0, 0.5}}, {"radius", 0.1}, {"revolutions", 1}};
+       },
+       "/path/u"},
+      {"circle plane not orthonormal",
+       [](json& j) {
+         j["path"] = {{"type", "circle"},   {"centre", {0.3, 0, 0.5}}, {"u", {1, 0, 0}},
+                      {"v", {0.6, 0.8, 0}}, {"radius", 0.1},           {"revolutions", 1}};
+       },
+       "/path/v"},
+      {"polynomial path without z",
+       [](json& j) {
+         j["path"] = {{"type", "piecewise-polynomial"},
+                      {"segments", {{{"t0", 0}, {"t1", 2}, {"x", {0.25}}, {"y", {-0.17}}}}}};
+       },
+       "/path/segments/0/z"},
+  };
+  for (const BadCase& c : cases) {
+    json j = good;
+    c.edit(j);
+    try {
+      parse_problem(j, file);
+      ADD_FAILURE() << c.what << ": accepted";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+      if (*c.pointer) {
+        EXPECT_EQ(msg.rfind(file + ": " + c.pointer + ":", 0), 0u) << c.what << ": " << msg;
+      } else {
+        EXPECT_NE(msg.find(".urdf"), std::string::npos) << c.what << ": the message names the URDF file: " << msg;
+      }
+    }
+  }
+  // A planar chain has only its planar task.
+  json planar = issue_example();
+  planar["task"] = "pose";
+  EXPECT_NE(error_of(planar).find("/task"), std::string::npos) << error_of(planar);
 }
 
 TEST(Problem, UnreadableAndTruncatedFiles) {

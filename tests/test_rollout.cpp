@@ -47,10 +47,10 @@ TEST(Rollout, HsPinvTracksThePaperPathBelow1e8) {
   // The series and the summary agree: the summary's peak is the series' peak.
   EXPECT_DOUBLE_EQ(r.series.tau_norm.cwiseAbs().maxCoeff(), r.summary.tau_norm_peak);
   // Series torque is inverse dynamics of the recorded state (a second computation).
-  ChainWorkspace ws(p.robot);
+  RobotWorkspace ws(p.robot);
   VectorXd tau(3);
   for (int k : {0, 300, 447, 448, 896}) {
-    inverse_dynamics(p.robot, r.series.q.col(k), r.series.qd.col(k), r.series.qdd.col(k), ws, tau);
+    inverse_dynamics(*p.robot.planar(), r.series.q.col(k), r.series.qd.col(k), r.series.qdd.col(k), *ws.planar, tau);
     EXPECT_LT((tau - r.series.tau.col(k)).norm(), 1e-9 * (1 + tau.norm())) << k;
   }
 }
@@ -151,8 +151,8 @@ TEST(HsPinv, IsTheMinimumNormSolution) {
     MadeMethod m = method_registry().make("hs-pinv", {});
     m.method->reset(p);
     const int n = p.robot.dof();
-    ChainWorkspace ws(p.robot);
-    StageData s(p.robot);
+    RobotWorkspace ws(p.robot);
+    StageData s(p);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-1.5, 1.5);
     for (int trial = 0; trial < 20; ++trial) {

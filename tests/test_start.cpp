@@ -18,16 +18,16 @@ namespace {
 // beta of hs-pinv's torque at t = 0 for start q (independent of the optimiser's code path: the
 // minimum-norm acceleration by an explicit pseudo-inverse here).
 double beta0_scan_value(const Problem& p, const VectorXd& q) {
-  ChainWorkspace ws(p.robot);
+  RobotWorkspace ws(p.robot);
   Matrix2Xd J(2, 3);
-  jacobian(p.robot, q, ws, J);
+  jacobian(*p.robot.planar(), q, *ws.planar, J);
   const Eigen::Matrix2d A = J * J.transpose();
   const VectorXd qd = J.transpose() * (A.inverse() * p.path->eval(0).xd);
   MatrixXd M(3, 3);
   VectorXd h(3), tau(3), tn(3);
-  mass_matrix(p.robot, q, ws, M);
-  bias_forces(p.robot, q, qd, ws, h);
-  const Vector2d b = p.path->eval(0).xdd - jacobian_dot_times_qd(p.robot, q, qd, ws);
+  mass_matrix(*p.robot.planar(), q, *ws.planar, M);
+  bias_forces(*p.robot.planar(), q, qd, *ws.planar, h);
+  const Vector2d b = p.path->eval(0).xdd - jacobian_dot_times_qd(*p.robot.planar(), q, qd, *ws.planar);
   tau = M * (J.transpose() * (A.inverse() * b)) + h;
   normalised_torque(p.robot, tau, tn);
   return load_deviation(tn);
@@ -36,8 +36,8 @@ double beta0_scan_value(const Problem& p, const VectorXd& q) {
 TEST(OptimiseStart, ChosenStartIsOnThePathAndMatchesAScan) {
   const Problem p = load_catalogue_problem("paper-3r");
   const StartResult r = optimise_start(p, {});
-  ChainWorkspace ws(p.robot);
-  EXPECT_LT((end_effector(p.robot, r.problem.q0, ws) - p.path->eval(0).x).norm(), 1e-9);
+  RobotWorkspace ws(p.robot);
+  EXPECT_LT((end_effector(*p.robot.planar(), r.problem.q0, *ws.planar) - p.path->eval(0).x).norm(), 1e-9);
   const double chosen = r.info["value_chosen"].get<double>();
   EXPECT_LE(chosen, r.info["value_given"].get<double>());
   EXPECT_NEAR(chosen, beta0_scan_value(p, r.problem.q0), 1e-9);  // the reported value is the start's

@@ -84,8 +84,8 @@ const Case& case_for(int n) {
   if (c) return *c;
   c = std::make_unique<Case>(Case{generate_chain(n), {}, {}, {}});
   const Problem& p = c->p;
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   std::mt19937 rng(1600u + static_cast<unsigned>(n));
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   while (static_cast<int>(c->cold.size()) < kColdStates) {
@@ -124,7 +124,7 @@ struct Rows {
     C.topLeftCorner(2, n) = s.J;
     rhs.head(2) = s.b;
     for (int i = 0; i < n; ++i) {
-      const double up = p.robot.tau_max[i], down = std::abs(p.robot.tau_min[i]);
+      const double up = p.robot.tau_max()[i], down = std::abs(p.robot.tau_min()[i]);
       C.row(2 + i).head(n) = s.M.row(i) / up;
       C(2 + i, n) = -1.0;
       rhs[2 + i] = -s.h[i] / up;
@@ -166,7 +166,7 @@ class LpSolver final : public Solver {
     if (!m.evaluate(s, qdd_, tau_).ok()) return std::nan("");
     double t = 0.0;
     for (Eigen::Index i = 0; i < tau_.size(); ++i)
-      t = std::max(t, tau_[i] >= 0 ? tau_[i] / p_.robot.tau_max[i] : -tau_[i] / std::abs(p_.robot.tau_min[i]));
+      t = std::max(t, tau_[i] >= 0 ? tau_[i] / p_.robot.tau_max()[i] : -tau_[i] / std::abs(p_.robot.tau_min()[i]));
     return t;
   }
   void restart() override { warm_.method->reset(p_); }

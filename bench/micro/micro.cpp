@@ -88,9 +88,10 @@ const std::vector<std::pair<Piece, std::string>> kPieces = {{Piece::J, "J"},
 
 void bm_piece(benchmark::State& state, Piece piece, int n) {
   const Case& c = case_for(n);
-  const PlanarChain& robot = c.p.robot;
+  const PlanarChain& robot = *c.p.robot.planar();
   ChainWorkspace ws(robot);
-  StageData s(robot);
+  RobotWorkspace stage_ws(c.p.robot);
+  StageData s(c.p);
   Matrix2Xd J(2, n);
   MatrixXd M(n, n);
   VectorXd h(n), tau(n);
@@ -120,7 +121,7 @@ void bm_piece(benchmark::State& state, Piece piece, int n) {
         benchmark::DoNotOptimize(tau.data());
         break;
       case Piece::stage:
-        evaluate_stage(c.p, c.t, c.piece, c.q, c.qd, ws, s);
+        evaluate_stage(c.p, c.t, c.piece, c.q, c.qd, stage_ws, s);
         benchmark::DoNotOptimize(s.M.data());
         break;
       case Piece::floor:
@@ -147,8 +148,8 @@ class Stepper {
       : c_(c),
         m_(m),
         ws_(c.p.robot),
-        s_(c.p.robot),
-        stages_{StageData(c.p.robot), StageData(c.p.robot), StageData(c.p.robot), StageData(c.p.robot)},
+        s_(c.p),
+        stages_{StageData(c.p), StageData(c.p), StageData(c.p), StageData(c.p)},
         a1_(dof()),
         a2_(dof()),
         a3_(dof()),
@@ -198,7 +199,7 @@ class Stepper {
   int dof() const { return c_.p.robot.dof(); }
   const Case& c_;
   LocalMethod& m_;
-  ChainWorkspace ws_;
+  RobotWorkspace ws_;
   StageData s_;
   std::array<StageData, 4> stages_;
   EventLog events_;

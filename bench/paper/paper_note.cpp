@@ -43,8 +43,8 @@ double band_time(const Problem& p, const RunRecord& r) {
 // tracking torque within the limits meets the band at that state.
 double best_excursion_within_limits(const Problem& p, double t, const Eigen::Vector3d& q, const Eigen::Vector3d& qd,
                                     double r) {
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   evaluate_stage(p, t, p.path->piece_at(t), q, qd, ws, s);
   const Eigen::Vector3d z =
       Eigen::Vector3d(s.J.row(0).transpose()).cross(Eigen::Vector3d(s.J.row(1).transpose())).normalized();

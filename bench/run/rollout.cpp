@@ -26,15 +26,15 @@ class NodeMeter {
     Series& ser = rec.series;
     for (auto* v : {&ser.t, &ser.eps, &ser.beta, &ser.path_error}) v->reserve(max_nodes);
     for (auto* m : {&ser.q, &ser.qd, &ser.qdd, &ser.tau, &ser.tau_norm}) m->resize(n, N);
-    ser.x.resize(2, N);  // the planar task
+    ser.x.resize(p.robot.point_dim(), N);  // the tip point
   }
   // tau'(tau) and its peak, in the meter's buffer.
   double peak(const VectorXd& tau) {
     normalised_torque(p_.robot, tau, tau_norm_);
     return tau_norm_.cwiseAbs().maxCoeff();
   }
-  void add(double t, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd, const VectorXd& tau, const Vector2d& x,
-           const Vector2d& x_des) {
+  void add(double t, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd, const VectorXd& tau,
+           const PointVector& x, const PointVector& x_des) {
     RunSummary& sum = rec_.summary;
     const double pk = peak(tau);
     const double eps = load_mean(tau_norm_), beta = load_deviation(tau_norm_);
@@ -74,7 +74,7 @@ class NodeMeter {
       Series& ser = rec_.series;
       const int n = p_.robot.dof();
       for (auto* m : {&ser.q, &ser.qd, &ser.qdd, &ser.tau, &ser.tau_norm}) m->conservativeResize(n, sum.nodes);
-      ser.x.conservativeResize(2, sum.nodes);
+      ser.x.conservativeResize(p_.robot.point_dim(), sum.nodes);
     }
   }
 
@@ -128,7 +128,8 @@ TimingSummary summarise_times(std::vector<double> us) {
 RunRecord measure_trajectory(const Problem& p, const Trajectory& traj, bool record_series) {
   RunRecord rec;
   NodeMeter meter(p, traj.t.size(), record_series, rec);
-  ChainWorkspace ws(p.robot);
+  RobotWorkspace ws(p.robot);
+  PointVector x;
   for (std::size_t k = 0; k < traj.t.size(); ++k) {
     const auto c = static_cast<Eigen::Index>(k);
     const VectorXd q = traj.q.col(c), qd = traj.qd.col(c), qdd = traj.qdd.col(c), tau = traj.tau.col(c);
@@ -137,7 +138,7 @@ RunRecord measure_trajectory(const Problem& p, const Trajectory& traj, bool reco
       rec.message = "t = " + format_number(traj.t[k]) + " s: the trajectory holds a non-finite value";
       break;
     }
-    const Vector2d x = end_effector(p.robot, q, ws);
+    tip_point(p.robot, q, ws, x);
     meter.add(traj.t[k], q, qd, qdd, tau, x, p.path->eval(traj.t[k]).x);
   }
   meter.finish();
@@ -152,8 +153,8 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
   const int steps = static_cast<int>(nodes.size()) - 1;
 
   RunRecord rec;
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   VectorXd q = p.q0, qd = p.qd0;
   VectorXd a1(n), a2(n), a3(n), a4(n), tau(n), tau_stage(n), qs(n), qds(n);
   rec.step_time_us.reserve(static_cast<std::size_t>(steps));

@@ -19,8 +19,8 @@ constexpr double kInfeasible = 1e6;  // objective where the last two links canno
 
 // The problem from start q (and the minimum-norm rates for the path's start velocity).
 Problem with_start(const Problem& p, const VectorXd& q) {
-  ChainWorkspace ws(p.robot);
-  const VectorXd qd = min_norm_rates(p.robot, q, p.path->eval(0.0).xd, ws);
+  ChainWorkspace ws(*p.robot.planar());
+  const VectorXd qd = min_norm_rates(*p.robot.planar(), q, p.path->eval(0.0).xd, ws);
   nlohmann::json content = p.content;
   content["initial"] = {{"q", std::vector<double>(q.data(), q.data() + q.size())},
                         {"qd", std::vector<double>(qd.data(), qd.data() + qd.size())}};
@@ -35,8 +35,8 @@ double objective(const Problem& p, const MethodSpec& spec, const std::string& ki
   MadeMethod m = make_method(spec);
   m.method->reset(p);
   // beta0: the method's torque at t = 0, after its first begin_step.
-  ChainWorkspace ws(p.robot);
-  StageData s(p.robot);
+  RobotWorkspace ws(p.robot);
+  StageData s(p);
   evaluate_stage(p, 0.0, 0, p.q0, p.qd0, ws, s);
   EventLog events;
   VectorXd qdd(p.robot.dof()), tau(p.robot.dof()), tn(p.robot.dof());
@@ -54,6 +54,10 @@ StartResult optimise_start(const Problem& p, const StartSearch& search) {
   if (!make_method(spec).method)
     throw InputError("command line", "--start-method " + search.method, "a local method (one that runs step by step)",
                      "the whole-path method " + spec.method);
+  if (!p.robot.planar())
+    throw InputError(p.source, "/robot", "a planar chain for --optimise-start (its inverse kinematics is planar)",
+                     "a spatial arm");
+  const PlanarChain& chain = *p.robot.planar();
   const int n = p.robot.dof(), d = n - 2;
   if (d < 1)
     throw InputError(p.source, "/robot/links", "a redundant arm (n > 2) for --optimise-start",
@@ -71,7 +75,7 @@ StartResult optimise_start(const Problem& p, const StartSearch& search) {
   VectorXd q(n);
   np.f = [&](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd>) {
     ++evaluations;
-    if (!complete_last_two(p.robot, x, x0, elbow, q)) return kInfeasible;
+    if (!complete_last_two(chain, x, x0, elbow, q)) return kInfeasible;
     try {
       return objective(with_start(p, q), spec, search.objective);
     } catch (const InputError&) {
@@ -90,7 +94,7 @@ StartResult optimise_start(const Problem& p, const StartSearch& search) {
 
   StartResult result{p, {}};
   double after = before;
-  if (out.status == Status::ok && out.objective < before && complete_last_two(p.robot, out.x, x0, elbow, q)) {
+  if (out.status == Status::ok && out.objective < before && complete_last_two(chain, out.x, x0, elbow, q)) {
     result.problem = with_start(p, q);
     after = out.objective;
   }

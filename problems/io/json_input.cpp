@@ -42,28 +42,6 @@ InputError::InputError(std::string file, std::string pointer, std::string expect
 
 namespace {
 
-// Reads at most kMaxInputBytes of a regular file; anything else (a FIFO, a device, a folder) or a
-// larger file is refused before it is read, so /dev/zero or a pipe cannot hang or exhaust memory.
-std::string read_bounded(const std::string& file) {
-  struct stat st {};
-  if (stat(file.c_str(), &st) != 0)
-    throw InputError(file, "", "a readable file", std::string("none (") + std::strerror(errno) + ")");
-  if (!S_ISREG(st.st_mode))
-    throw InputError(file, "", "a regular file",
-                     S_ISDIR(st.st_mode) ? "a folder" : "a special file (device, FIFO or socket)");
-  if (static_cast<std::uintmax_t>(st.st_size) > kMaxInputBytes)
-    throw InputError(file, "", "a file of at most " + std::to_string(kMaxInputBytes >> 20) + " MiB",
-                     std::to_string(static_cast<std::uintmax_t>(st.st_size) >> 20) + " MiB");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "", "a readable file", "none (cannot open it)");
-  std::string text;
-  text.resize(static_cast<std::size_t>(st.st_size));
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw InputError(file, "", "a readable file", "a read error");
-  return text;
-}
-
 // The deepest nesting of arrays and objects in a JSON text (brackets inside strings not counted).
 std::size_t nesting_depth(const std::string& text) {
   std::size_t depth = 0, deepest = 0;
@@ -130,7 +108,27 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file)
   return j;
 }
 
-nlohmann::json read_json_file(const std::string& file) { return parse_json_text(read_bounded(file), file); }
+std::string read_input_file(const std::string& file) {
+  struct stat st {};
+  if (stat(file.c_str(), &st) != 0)
+    throw InputError(file, "", "a readable file", std::string("none (") + std::strerror(errno) + ")");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(file, "", "a regular file",
+                     S_ISDIR(st.st_mode) ? "a folder" : "a special file (device, FIFO or socket)");
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxInputBytes)
+    throw InputError(file, "", "a file of at most " + std::to_string(kMaxInputBytes >> 20) + " MiB",
+                     std::to_string(static_cast<std::uintmax_t>(st.st_size) >> 20) + " MiB");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, "", "a readable file", "none (cannot open it)");
+  std::string text;
+  text.resize(static_cast<std::size_t>(st.st_size));
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError(file, "", "a readable file", "a read error");
+  return text;
+}
+
+nlohmann::json read_json_file(const std::string& file) { return parse_json_text(read_input_file(file), file); }
 
 std::string describe_json(const nlohmann::json& v) {
   switch (v.type()) {

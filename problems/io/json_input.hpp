@@ -33,6 +33,11 @@ class InputError : public std::runtime_error {
 inline constexpr std::uintmax_t kMaxInputBytes = 256ull << 20;
 inline constexpr std::size_t kMaxJsonDepth = 64;
 
+// The bytes of an input file: at most kMaxInputBytes of a regular file. Anything else (a FIFO, a
+// device, a folder) or a larger file is refused before it is read, so /dev/zero or a pipe cannot
+// hang or exhaust memory. Throws InputError naming the file.
+std::string read_input_file(const std::string& file);
+
 // Reads a whole file as JSON. A missing, unreadable or malformed file is an InputError, and so is a
 // file that is not a regular file, is larger than kMaxInputBytes, nests deeper than kMaxJsonDepth,
 // holds a NUL byte, bytes after the document, or an object with a key twice.

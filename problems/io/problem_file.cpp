@@ -11,6 +11,7 @@
 
 #include "problems/io/json_input.hpp"
 #include "problems/io/text.hpp"
+#include "problems/model/urdf.hpp"
 
 namespace rrb {
 namespace {
@@ -20,11 +21,14 @@ constexpr double kContinuityTolerance = 1e-6;  // m and m/s, position and veloci
 
 std::string fmt(double v) { return format_number(v, 10); }
 
-std::string fmt(const Eigen::Vector2d& v) { return "(" + fmt(v.x()) + ", " + fmt(v.y()) + ")"; }
+std::string fmt(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  std::string s = "(";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt(v[i]);
+  return s + ")";
+}
 
-PlanarChain parse_robot(const JsonField& r) {
+PlanarChain parse_planar_chain(const JsonField& r) {
   r.only_keys({"type", "gravity", "links", "tau_max", "tau_min", "note"});
-  if (const std::string type = r.at("type").string(); type != "planar-chain") r.at("type").fail("\"planar-chain\"");
   PlanarChain c;
   if (const auto g = r.find("gravity")) c.gravity = g->vector(2);
   const JsonField links = r.at("links");
@@ -53,6 +57,41 @@ PlanarChain parse_robot(const JsonField& r) {
   return c;
 }
 
+// {"type": "urdf", "file", "base", "tip", "tip_offset", "gravity"}: the chain from the base link to
+// the tip link of a URDF file named relative to the problem file.
+SpatialChain parse_urdf_robot(const JsonField& r, const std::string& problem_file) {
+  r.only_keys({"type", "file", "base", "tip", "tip_offset", "gravity", "note"});
+  const std::string name = r.at("file").string();
+  if (name.empty()) r.at("file").fail("a URDF file name", "an empty string");
+  const std::filesystem::path file = std::filesystem::path(problem_file).parent_path() / name;
+  const Eigen::Vector3d offset =
+      r.has("tip_offset") ? Eigen::Vector3d(r.at("tip_offset").vector(3)) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d gravity =
+      r.has("gravity") ? Eigen::Vector3d(r.at("gravity").vector(3)) : Eigen::Vector3d::Zero();
+  const std::string base = r.at("base").string(), tip = r.at("tip").string();
+  return read_urdf_chain(file.string(), base, tip, offset, gravity);
+}
+
+Robot parse_robot(const JsonField& r, const std::string& problem_file) {
+  const JsonField type = r.at("type");
+  const std::string t = type.string();
+  if (t == "planar-chain") return parse_planar_chain(r);
+  if (t == "urdf") return parse_urdf_robot(r, problem_file);
+  type.fail("\"planar-chain\" or \"urdf\"");
+}
+
+// "task": what the tip follows. A planar chain's task is its point in the plane; a spatial arm's
+// is "position" (its point in space, the default).
+TaskKind parse_task(const JsonField& root, const Robot& robot) {
+  const auto f = root.find("task");
+  if (robot.planar()) {
+    if (f && f->string() != "position") f->fail("\"position\" (a planar chain's only task)");
+    return TaskKind::planar_position;
+  }
+  if (!f || f->string() == "position") return TaskKind::position;
+  f->fail("\"position\" (pose tasks are not supported yet)");
+}
+
 TimeLaw parse_time_law(const JsonField& f) {
   const std::string s = f.string();
   if (s == "quintic") return TimeLaw::quintic;
@@ -68,7 +107,7 @@ std::pair<double, double> parse_span(const JsonField& p, double duration) {
   return {t0, t1};
 }
 
-std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
+std::shared_ptr<const Path> parse_path(const JsonField& p, double duration, int dim) {
   const JsonField type_field = p.at("type");
   const std::string type = type_field.string();
   if (type == "piecewise-polynomial") {
@@ -78,9 +117,13 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
     std::vector<PiecewisePolynomialPath::Segment> v;
     for (std::size_t k = 0; k < segs.size(); ++k) {
       const JsonField s = segs.at(k);
-      s.only_keys({"t0", "t1", "x", "y"});
-      PiecewisePolynomialPath::Segment seg{s.at("t0").number(), s.at("t1").number(), s.at("x").numbers(),
-                                           s.at("y").numbers()};
+      if (dim == 2)
+        s.only_keys({"t0", "t1", "x", "y"});
+      else
+        s.only_keys({"t0", "t1", "x", "y", "z"});
+      PiecewisePolynomialPath::Segment seg{
+          s.at("t0").number(), s.at("t1").number(), s.at("x").numbers(), s.at("y").numbers(), {}};
+      if (dim == 3) seg.z = s.at("z").numbers();
       if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
       if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
         s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) + " (segments must be contiguous)",
@@ -102,11 +145,15 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
     p.only_keys({"type", "start", "end", "law", "t0", "t1", "note"});
     const auto [t0, t1] = parse_span(p, duration);
     const TimeLaw law = p.has("law") ? parse_time_law(p.at("law")) : TimeLaw::quintic;
-    return std::make_shared<StraightLinePath>(p.at("start").vector(2), p.at("end").vector(2), law, t0, t1);
+    return std::make_shared<StraightLinePath>(p.at("start").vector(dim), p.at("end").vector(dim), law, t0, t1);
   }
   if (type == "circle") {
-    p.only_keys(
-        {"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0", "t1", "note"});
+    if (dim == 2)
+      p.only_keys(
+          {"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0", "t1", "note"});
+    else
+      p.only_keys({"type", "centre", "u", "v", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0",
+                   "t1", "note"});
     const auto [t0, t1] = parse_span(p, duration);
     double a0 = 0.0;
     if (p.has("start_angle_deg") && p.has("start_angle"))
@@ -121,7 +168,16 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
       else if (s != "quintic")
         l->fail("\"quintic\" or \"constant\"");
     }
-    return std::make_shared<CirclePath>(p.at("centre").vector(2), p.at("radius").positive(), a0,
+    if (dim == 2)
+      return std::make_shared<CirclePath>(Eigen::Vector2d(p.at("centre").vector(2)), p.at("radius").positive(), a0,
+                                          p.at("revolutions").number(), t0, t1, law);
+    // In space the circle's plane is spanned by two orthonormal vectors u and v.
+    const Eigen::Vector3d u = p.at("u").vector(3), v = p.at("v").vector(3);
+    constexpr double kOrthonormal = 1e-9;
+    if (std::abs(u.norm() - 1.0) > kOrthonormal) p.at("u").fail("a unit vector", "|u| = " + fmt(u.norm()));
+    if (std::abs(v.norm() - 1.0) > kOrthonormal) p.at("v").fail("a unit vector", "|v| = " + fmt(v.norm()));
+    if (std::abs(u.dot(v)) > kOrthonormal) p.at("v").fail("a vector orthogonal to u", "u . v = " + fmt(u.dot(v)));
+    return std::make_shared<CirclePath>(Eigen::Vector3d(p.at("centre").vector(3)), u, v, p.at("radius").positive(), a0,
                                         p.at("revolutions").number(), t0, t1, law);
   }
   type_field.fail("\"piecewise-polynomial\", \"line\" or \"circle\"");
@@ -162,7 +218,7 @@ std::string sha256_hex(const std::string& bytes) {
 
 Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   const JsonField root(content, file);
-  root.only_keys({"name", "description", "robot", "path", "initial", "duration", "dt"});
+  root.only_keys({"name", "description", "robot", "task", "path", "initial", "duration", "dt"});
   Problem pb;
   pb.source = file;
   pb.content = content;
@@ -170,15 +226,19 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   pb.name = root.at("name").string();
   if (pb.name.empty()) root.at("name").fail("a non-empty name", "an empty string");
   if (const auto d = root.find("description")) pb.description = d->string();
-  pb.robot = parse_robot(root.at("robot"));
+  pb.robot = parse_robot(root.at("robot"), file);
+  pb.task = parse_task(root, pb.robot);
   const int n = pb.robot.dof();
+  if (n <= pb.task_dim())
+    root.at("robot").fail("a redundant arm: more joints than the task's " + std::to_string(pb.task_dim()) + " rows",
+                          std::to_string(n) + " joints");
 
   pb.duration = root.at("duration").positive();
   pb.dt = root.at("dt").positive();
   if (pb.dt > pb.duration) root.at("dt").fail("a step no longer than the duration " + fmt(pb.duration), fmt(pb.dt));
 
   const JsonField path_field = root.at("path");
-  pb.path = parse_path(path_field, pb.duration);
+  pb.path = parse_path(path_field, pb.duration, pb.robot.point_dim());
   if (std::abs(pb.path->start_time()) > kTimeTolerance)
     path_field.fail("a path starting at t = 0", "a start at t = " + fmt(pb.path->start_time()));
   if (pb.path->end_time() < pb.duration - kTimeTolerance)
@@ -191,18 +251,18 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   pb.q0 = init.has("q") ? init.at("q").vector(n) : init.at("q_deg").vector(n) * (std::numbers::pi / 180.0);
   pb.qd0 = init.has("qd") ? init.at("qd").vector(n) : VectorXd::Zero(n);
 
-  check_reach(path_field, pb.robot, *pb.path, pb.duration);
+  if (const PlanarChain* c = pb.robot.planar()) check_reach(path_field, *c, *pb.path, pb.duration);
 
   // The start state must lie on the path: f(q0) = X_des(0), J q_dot0 = X_dot_des(0).
-  ChainWorkspace ws(pb.robot);
-  Matrix2Xd J(2, n);
-  Vector2d x0;
-  jacobian(pb.robot, pb.q0, ws, J, &x0);
+  RobotWorkspace ws(pb.robot);
+  MatrixXd J;
+  PointVector x0;
+  tip_point(pb.robot, pb.q0, ws, x0, nullptr, &J);
   const PathPoint p0 = pb.path->eval(0.0);
   if ((x0 - p0.x).norm() > kStartTolerance)
     init.at(init.has("q") ? "q" : "q_deg")
         .fail("a configuration with f(q0) = X_des(0) = " + fmt(p0.x) + " (to 1e-6 m)", "f(q0) = " + fmt(x0));
-  const Vector2d v0 = J * pb.qd0;
+  const VectorXd v0 = J * pb.qd0;
   if ((v0 - p0.xd).norm() > kStartTolerance)
     (init.has("qd") ? init.at("qd") : init)
         .fail("joint rates with J qd0 = X_dot_des(0) = " + fmt(p0.xd) + " (to 1e-6 m/s)", "J qd0 = " + fmt(v0));

@@ -155,8 +155,4 @@ double potential_energy(const PlanarChain& c, const Ref<const VectorXd>& q, Chai
   return V;
 }
 
-void normalised_torque(const PlanarChain& c, const Ref<const VectorXd>& tau, Ref<VectorXd> out) {
-  for (int i = 0; i < c.dof(); ++i) out[i] = tau[i] >= 0.0 ? tau[i] / c.tau_max[i] : tau[i] / -c.tau_min[i];
-}
-
 }  // namespace rrb

@@ -77,7 +77,4 @@ double kinetic_energy(const PlanarChain& c, const Ref<const VectorXd>& q, const 
                       ChainWorkspace& ws);
 double potential_energy(const PlanarChain& c, const Ref<const VectorXd>& q, ChainWorkspace& ws);
 
-// Normalised torque tau'_i = tau_i / tau_max_i for tau_i >= 0, tau_i / |tau_min_i| otherwise.
-void normalised_torque(const PlanarChain& c, const Ref<const VectorXd>& tau, Ref<VectorXd> out);
-
 }  // namespace rrb

@@ -257,11 +257,7 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file, c
 
 SpatialChain read_urdf_chain(const std::string& file, const std::string& base_link, const std::string& tip_link,
                              const Vector3d& tip_offset, const Vector3d& gravity) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "(document)", "a readable URDF file", "no such file or no access");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_urdf_chain(s.str(), file, base_link, tip_link, tip_offset, gravity);
+  return parse_urdf_chain(read_input_file(file), file, base_link, tip_link, tip_offset, gravity);
 }
 
 }  // namespace rrb

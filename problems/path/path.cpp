@@ -59,28 +59,55 @@ PiecewisePolynomialPath::PiecewisePolynomialPath(std::vector<Segment> segments) 
   if (segments_.empty()) throw std::invalid_argument("piecewise-polynomial path without segments");
   breaks_.push_back(segments_.front().t0);
   for (const auto& s : segments_) breaks_.push_back(s.t1);
+  dim_ = segments_.front().z.empty() ? 2 : 3;
+  for (const auto& s : segments_)
+    if (s.z.empty() != (dim_ == 2))
+      throw std::invalid_argument("piecewise-polynomial path mixing 2-D and 3-D segments");
 }
 
 PathPoint PiecewisePolynomialPath::eval(double t, int piece) const {
   const Segment& s = segments_[piece];
-  const Scalar3 x = polynomial(s.x, t), y = polynomial(s.y, t);
-  return {{x.s, y.s}, {x.sd, y.sd}, {x.sdd, y.sdd}};
+  PathPoint r;
+  r.x.resize(dim_);
+  r.xd.resize(dim_);
+  r.xdd.resize(dim_);
+  const std::vector<double>* coefficients[3] = {&s.x, &s.y, &s.z};
+  for (int k = 0; k < dim_; ++k) {
+    const Scalar3 c = polynomial(*coefficients[k], t);
+    r.x[k] = c.s;
+    r.xd[k] = c.sd;
+    r.xdd[k] = c.sdd;
+  }
+  return r;
 }
 
-StraightLinePath::StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law, double t0, double t1)
-    : start_(start), end_(end), law_(law) {
+StraightLinePath::StraightLinePath(PointVector start, PointVector end, TimeLaw law, double t0, double t1)
+    : start_(std::move(start)), end_(std::move(end)), law_(law) {
+  if (start_.size() != end_.size()) throw std::invalid_argument("line path with ends of different dimensions");
   breaks_ = law == TimeLaw::quintic ? std::vector<double>{t0, t1} : std::vector<double>{t0, 0.5 * (t0 + t1), t1};
 }
 
 PathPoint StraightLinePath::eval(double t, int piece) const {
   const Scalar3 s = time_law(law_, t, breaks_.front(), breaks_.back(), piece);
-  const Eigen::Vector2d d = end_ - start_;
+  const PointVector d = end_ - start_;
   return {start_ + s.s * d, s.sd * d, s.sdd * d};
 }
 
 CirclePath::CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions, double t0,
                        double t1, TimeLaw law)
-    : centre_(centre), radius_(radius), start_angle_(start_angle), revolutions_(revolutions), law_(law) {
+    : centre_(centre),
+      u_(Eigen::Vector2d::UnitX()),
+      v_(Eigen::Vector2d::UnitY()),
+      radius_(radius),
+      start_angle_(start_angle),
+      revolutions_(revolutions),
+      law_(law) {
+  breaks_ = {t0, t1};
+}
+
+CirclePath::CirclePath(Eigen::Vector3d centre, Eigen::Vector3d u, Eigen::Vector3d v, double radius, double start_angle,
+                       double revolutions, double t0, double t1, TimeLaw law)
+    : centre_(centre), u_(u), v_(v), radius_(radius), start_angle_(start_angle), revolutions_(revolutions), law_(law) {
   breaks_ = {t0, t1};
 }
 
@@ -88,8 +115,9 @@ PathPoint CirclePath::eval(double t, int /*piece*/) const {
   const Scalar3 s = time_law(law_, t, breaks_.front(), breaks_.back(), 0);
   const double span = 2.0 * std::numbers::pi * revolutions_;
   const double th = start_angle_ + span * s.s, thd = span * s.sd, thdd = span * s.sdd;
-  const Eigen::Vector2d u(std::cos(th), std::sin(th)), v(-u.y(), u.x());
-  return {centre_ + radius_ * u, radius_ * thd * v, radius_ * (thdd * v - thd * thd * u)};
+  // e = cos th u + sin th v points from the centre; f = de/dth = -sin th u + cos th v.
+  const PointVector e = std::cos(th) * u_ + std::sin(th) * v_, f = -std::sin(th) * u_ + std::cos(th) * v_;
+  return {centre_ + radius_ * e, radius_ * thd * f, radius_ * (thdd * f - thd * thd * e)};
 }
 
 }  // namespace rrb

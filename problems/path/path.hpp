@@ -1,4 +1,5 @@
-// Desired end-effector paths X_des(t), X_dot_des(t), X_ddot_des(t) in the plane.
+// Desired end-effector paths X_des(t), X_dot_des(t), X_ddot_des(t): in the plane (2 coordinates)
+// for a planar arm, in space (3 coordinates) for a spatial one.
 //
 // A path is made of pieces on which it is smooth; between pieces it may jump in acceleration
 // (the paper's path does at t = T). The rollout never integrates across a breakpoint and evaluates
@@ -10,10 +11,13 @@
 
 namespace rrb {
 
+// A point of the path: 2 or 3 coordinates (fixed capacity, so a PathPoint never allocates).
+using PointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+
 struct PathPoint {
-  Eigen::Vector2d x = Eigen::Vector2d::Zero();    // m
-  Eigen::Vector2d xd = Eigen::Vector2d::Zero();   // m/s
-  Eigen::Vector2d xdd = Eigen::Vector2d::Zero();  // m/s^2
+  PointVector x;    // m
+  PointVector xd;   // m/s
+  PointVector xdd;  // m/s^2
 };
 
 class Path {
@@ -24,6 +28,8 @@ class Path {
   int num_pieces() const { return static_cast<int>(breaks_.size()) - 1; }
   double start_time() const { return breaks_.front(); }
   double end_time() const { return breaks_.back(); }
+  // The number of coordinates of a point: 2 (planar) or 3 (spatial).
+  virtual int dim() const = 0;
   // The piece k with t in [t_k, t_{k+1}); the last piece also holds its end time.
   int piece_at(double t) const;
   // Values of piece k at t (t within that piece's span; at its ends the one-sided values).
@@ -34,20 +40,23 @@ class Path {
   std::vector<double> breaks_;
 };
 
-// Segments of polynomials in absolute time: x(t) = sum_k x_k t^k, y(t) likewise.
+// Segments of polynomials in absolute time: x(t) = sum_k x_k t^k, y(t) and z(t) likewise. A path
+// whose segments have no z coefficients is planar.
 class PiecewisePolynomialPath final : public Path {
  public:
   struct Segment {
     double t0 = 0.0, t1 = 0.0;
-    std::vector<double> x, y;  // ascending powers of t
+    std::vector<double> x, y, z;  // ascending powers of t; z empty on a planar path
   };
   explicit PiecewisePolynomialPath(std::vector<Segment> segments);  // contiguous, t0 < t1
   using Path::eval;
+  int dim() const override { return dim_; }
   PathPoint eval(double t, int piece) const override;
   const std::vector<Segment>& segments() const { return segments_; }
 
  private:
   std::vector<Segment> segments_;
+  int dim_ = 2;
 };
 
 // Scalar time law s(t) from 0 to 1 over [t0, t1], at rest at both ends.
@@ -59,26 +68,32 @@ enum class TimeLaw {
 
 class StraightLinePath final : public Path {
  public:
-  StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law, double t0, double t1);
+  // start and end of the same dimension, 2 or 3.
+  StraightLinePath(PointVector start, PointVector end, TimeLaw law, double t0, double t1);
   using Path::eval;
+  int dim() const override { return static_cast<int>(start_.size()); }
   PathPoint eval(double t, int piece) const override;
 
  private:
-  Eigen::Vector2d start_, end_;
+  PointVector start_, end_;
   TimeLaw law_;
 };
 
-// X = centre + radius (cos theta, sin theta), theta = start_angle + 2 pi revolutions s(t), with a
-// quintic s (at rest at both ends) or a constant rate.
+// X = centre + radius (cos theta u + sin theta v), theta = start_angle + 2 pi revolutions s(t),
+// with a quintic s (at rest at both ends) or a constant rate. In the plane u and v are the x and y
+// axes; in space they are two orthonormal vectors spanning the circle's plane.
 class CirclePath final : public Path {
  public:
   CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions, double t0, double t1,
              TimeLaw law = TimeLaw::quintic);
+  CirclePath(Eigen::Vector3d centre, Eigen::Vector3d u, Eigen::Vector3d v, double radius, double start_angle,
+             double revolutions, double t0, double t1, TimeLaw law);
   using Path::eval;
+  int dim() const override { return static_cast<int>(centre_.size()); }
   PathPoint eval(double t, int piece) const override;
 
  private:
-  Eigen::Vector2d centre_;
+  PointVector centre_, u_, v_;
   double radius_, start_angle_, revolutions_;
   TimeLaw law_;
 };

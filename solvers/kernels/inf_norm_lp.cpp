@@ -2,30 +2,31 @@
 
 namespace rrb {
 
-InfNormLp::InfNormLp(const PlanarChain& chain)
-    : chain_(&chain),
-      n_(chain.dof()),
-      C_(MatrixXd::Zero(2 + 2 * chain.dof(), chain.dof() + 1)),
-      lo_(2 + 2 * chain.dof()),
-      hi_(2 + 2 * chain.dof()),
-      tau_(chain.dof()),
-      tn_(chain.dof()) {}
+InfNormLp::InfNormLp(const Robot& robot, int m)
+    : robot_(&robot),
+      n_(robot.dof()),
+      m_(m),
+      C_(MatrixXd::Zero(m + 2 * robot.dof(), robot.dof() + 1)),
+      lo_(m + 2 * robot.dof()),
+      hi_(m + 2 * robot.dof()),
+      tau_(robot.dof()),
+      tn_(robot.dof()) {}
 
 void InfNormLp::set_stage(const StageData& s) {
-  const int n = n_;
+  const int n = n_, m = m_;
   constexpr double kInf = 1e20;  // Ipopt's "no bound"
-  C_.block(0, 0, 2, n) = s.J;
-  lo_.head(2) = s.b;
-  hi_.head(2) = s.b;
+  C_.block(0, 0, m, n) = s.J;
+  lo_.head(m) = s.b;
+  hi_.head(m) = s.b;
   for (int i = 0; i < n; ++i) {
-    C_.block(2 + i, 0, 1, n) = s.M.row(i);
-    C_(2 + i, n) = -chain_->tau_max[i];
-    C_.block(2 + n + i, 0, 1, n) = -s.M.row(i);
-    C_(2 + n + i, n) = chain_->tau_min[i];  // -|tau_min_i|
-    lo_[2 + i] = -kInf;
-    hi_[2 + i] = -s.h[i];
-    lo_[2 + n + i] = -kInf;
-    hi_[2 + n + i] = s.h[i];
+    C_.block(m + i, 0, 1, n) = s.M.row(i);
+    C_(m + i, n) = -robot_->tau_max()[i];
+    C_.block(m + n + i, 0, 1, n) = -s.M.row(i);
+    C_(m + n + i, n) = robot_->tau_min()[i];  // -|tau_min_i|
+    lo_[m + i] = -kInf;
+    hi_[m + i] = -s.h[i];
+    lo_[m + n + i] = -kInf;
+    hi_[m + n + i] = s.h[i];
   }
 }
 
@@ -36,7 +37,7 @@ void InfNormLp::set_stage_scaled(const StageData& s, Ref<MatrixXd> A, Ref<Vector
   A.col(n).setZero();
   b = s.b;
   for (int i = 0; i < n; ++i) {
-    const double up = chain_->tau_max[i], down = -chain_->tau_min[i];
+    const double up = robot_->tau_max()[i], down = -robot_->tau_min()[i];
     G.row(i).head(n) = s.M.row(i) / up;
     g[i] = -s.h[i] / up;
     G.row(n + i).head(n) = -s.M.row(i) / down;
@@ -48,13 +49,13 @@ void InfNormLp::set_stage_scaled(const StageData& s, Ref<MatrixXd> A, Ref<Vector
 double InfNormLp::peak_of(const StageData& s, const Ref<const VectorXd>& qdd) const {
   tau_.noalias() = s.M * qdd;
   tau_ += s.h;
-  normalised_torque(*chain_, tau_, tn_);
+  normalised_torque(*robot_, tau_, tn_);
   return tn_.cwiseAbs().maxCoeff();
 }
 
 NlpProblem InfNormLp::as_nlp() const {
   NlpProblem p;
-  const int nv = n_ + 1, m = 2 + 2 * n_;
+  const int nv = n_ + 1, m = m_ + 2 * n_;
   p.n = nv;
   p.m = m;
   p.linear = true;

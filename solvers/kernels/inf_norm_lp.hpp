@@ -12,16 +12,17 @@ namespace rrb {
 class InfNormLp {
  public:
   InfNormLp() = default;
-  explicit InfNormLp(const PlanarChain& chain);
+  InfNormLp(const Robot& robot, int m);  // m task rows
 
   int dof() const { return n_; }
-  // Constraint rows C ((2 + 2n) x (n + 1)) and bounds lo <= C x <= hi for the stage s.
+  int task_rows() const { return m_; }
+  // Constraint rows C ((m + 2n) x (n + 1)) and bounds lo <= C x <= hi for the stage s.
   void set_stage(const StageData& s);
   const MatrixXd& C() const { return C_; }
   const VectorXd& lo() const { return lo_; }
   const VectorXd& hi() const { return hi_; }
   // The same programme with every torque row divided by its limit, as the dense simplex takes it
-  // (lp-inf-local), rows written into A (2 x (n+1)), b, G (2n x (n+1)), g: the task rows A x = b and
+  // (lp-inf-local), rows written into A (m x (n+1)), b, G (2n x (n+1)), g: the task rows A x = b and
   //   (M_i q_ddot + h_i) / tau_max_i - t <= 0,   -(M_i q_ddot + h_i) / |tau_min_i| - t <= 0.
   // Divided by the limits, the multipliers of an optimal vertex sum to 1, which makes one absolute
   // tolerance on their sign relative to t.
@@ -35,8 +36,8 @@ class InfNormLp {
   void set_stage(const StageData& s, NlpProblem& nlp);
 
  private:
-  const PlanarChain* chain_ = nullptr;
-  int n_ = 0;
+  const Robot* robot_ = nullptr;
+  int n_ = 0, m_ = 0;
   MatrixXd C_;
   VectorXd lo_, hi_;
   mutable VectorXd tau_, tn_;

@@ -7,27 +7,32 @@
 
 namespace rrb {
 
-// LQ factorisation of a full-row-rank 2 x n matrix, J = L Q with L lower triangular (2 x 2) and the
-// rows of Q orthonormal, by Gram-Schmidt with one re-orthogonalisation (exact to rounding for two
-// rows). Gives the minimum-norm solution of J x = b without forming J J^T, so the condition number
-// is that of J, not its square.
+// LQ factorisation of a full-row-rank m x n task Jacobian (m <= 6), J = L Q with L lower
+// triangular (m x m) and the rows of Q orthonormal, by Gram-Schmidt with one re-orthogonalisation
+// of each row ("twice is enough"). Gives the minimum-norm solution of J x = b without forming
+// J J^T, so the condition number is that of J, not its square.
 class TaskLQ {
  public:
-  explicit TaskLQ(int n = 0) : q1_(n), q2_(n) {}
-  void resize(int n) {
-    q1_.resize(n);
-    q2_.resize(n);
+  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  TaskLQ() = default;
+  TaskLQ(int n, int m) { resize(n, m); }
+  void resize(int n, int m) {
+    qt_.resize(n, m);
+    l_.setZero(m, m);
+    y_.resize(m);
   }
-  // Factorises J; returns sigma_min / sigma_max of J (0 when a row vanishes).
-  double factorise(const Eigen::Ref<const Eigen::Matrix<double, 2, Eigen::Dynamic>>& J);
+  // Factorises J (m x n); returns sigma_min / sigma_max of J (0 when a row is dependent on the ones
+  // before it).
+  double factorise(const Eigen::Ref<const Eigen::MatrixXd>& J);
   // x = J^+ b, the minimum-norm solution (after factorise()).
-  void min_norm_solve(const Eigen::Vector2d& b, Eigen::Ref<Eigen::VectorXd> x) const;
-  const Eigen::VectorXd& row0() const { return q1_; }  // orthonormal basis of the row space of J
-  const Eigen::VectorXd& row1() const { return q2_; }
+  void min_norm_solve(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> x) const;
+  // Q^T (n x m): orthonormal columns spanning the row space of J.
+  const Eigen::MatrixXd& basis() const { return qt_; }
 
  private:
-  Eigen::VectorXd q1_, q2_;
-  double l11_ = 0.0, l21_ = 0.0, l22_ = 0.0;
+  Eigen::MatrixXd qt_;  // n x m, Q^T
+  SmallMatrix l_;       // m x m, L
+  mutable Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> y_;
 };
 
 // x <- H_k x for the k-th Householder reflector of an Eigen QR (HouseholderQR, ColPivHouseholderQR):

@@ -66,7 +66,7 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
     : p_(&problem),
       objective_(objective),
       n_(problem.robot.dof()),
-      ws_(problem.robot),
+      ws_(*problem.robot.planar()),
       qd_(problem.robot.dof()),
       qdd_(problem.robot.dof()),
       tau_(problem.robot.dof()),
@@ -245,7 +245,7 @@ void Transcription::build_hessian_structure() {
 }
 
 double Transcription::limit(int i, double tau) const {
-  return tau >= 0.0 ? p_->robot.tau_max[i] : -p_->robot.tau_min[i];
+  return tau >= 0.0 ? p_->robot.tau_max()[i] : -p_->robot.tau_min()[i];
 }
 double Transcription::normalised(int i, double tau) const { return tau / limit(i, tau); }
 
@@ -263,20 +263,20 @@ void Transcription::point_torque(const TorquePoint& e, const MatrixXd& q, Vector
                                  VectorXd& tau) const {
   apply(e.qd, q, qd);
   apply(e.qdd, q, qdd);
-  inverse_dynamics(p_->robot, q.col(e.node), qd, qdd, ws_, tau);
+  inverse_dynamics(*p_->robot.planar(), q.col(e.node), qd, qdd, ws_, tau);
 }
 
 void Transcription::point_derivatives(const TorquePoint& e, const MatrixXd& q) const {
   apply(e.qd, q, qd_);
   apply(e.qdd, q, qdd_);
-  inverse_dynamics_derivatives(p_->robot, q.col(e.node), qd_, qdd_, dq_, dqd_, dqdd_, ad_->ne);
+  inverse_dynamics_derivatives(*p_->robot.planar(), q.col(e.node), qd_, qdd_, dq_, dqd_, dqdd_, ad_->ne);
 }
 
 double Transcription::objective_value(const VectorXd& x) const {
   if (objective_ == PathObjective::peak) return x[s_];
   double f = 0.0;
   for (const TorquePoint& e : points_)
-    for (int i = 0; i < n_; ++i) f += std::pow(normalised(i, x[e.u + i] * p_->robot.tau_max[i]), 2);
+    for (int i = 0; i < n_; ++i) f += std::pow(normalised(i, x[e.u + i] * p_->robot.tau_max()[i]), 2);
   return f;
 }
 
@@ -291,7 +291,7 @@ void Transcription::objective_gradient(const VectorXd& x, Ref<VectorXd> grad) co
   for (const TorquePoint& e : points_)
     for (int i = 0; i < n_; ++i) {
       const double u = x[e.u + i];
-      grad[e.u + i] = 2.0 * u * std::pow(p_->robot.tau_max[i] / limit(i, u), 2);
+      grad[e.u + i] = 2.0 * u * std::pow(p_->robot.tau_max()[i] / limit(i, u), 2);
     }
 }
 
@@ -299,12 +299,12 @@ void Transcription::constraints(const VectorXd& x, Ref<VectorXd> g) const {
   fill_q(x, q_);
   const int N = intervals();
   for (int k = 1; k <= N; ++k)
-    g.segment(2 * (k - 1), 2) = end_effector(p_->robot, q_.col(k), ws_) - p_->path->eval(t_[k]).x;
+    g.segment(2 * (k - 1), 2) = end_effector(*p_->robot.planar(), q_.col(k), ws_) - p_->path->eval(t_[k]).x;
   VectorXd& jt = ad_->w;
   for (const Continuity& c : cont_) {
     apply(c.left, q_, qd_);
     apply(c.right, q_, qdd_);  // qdd_ as a second velocity buffer
-    jacobian(p_->robot, q_.col(c.node), ws_, J_);
+    jacobian(*p_->robot.planar(), q_.col(c.node), ws_, J_);
     jt.noalias() = J_.transpose() * x.segment(c.lambda, 2);
     g.segment(c.row, n_) = qd_ - qdd_ - jt;
   }
@@ -313,11 +313,11 @@ void Transcription::constraints(const VectorXd& x, Ref<VectorXd> g) const {
     if (objective_ == PathObjective::peak) {
       const double s = x[s_];
       for (int i = 0; i < n_; ++i) {
-        g[e.row + i] = tau_[i] / p_->robot.tau_max[i] - s;
-        g[e.row + n_ + i] = tau_[i] / -p_->robot.tau_min[i] + s;
+        g[e.row + i] = tau_[i] / p_->robot.tau_max()[i] - s;
+        g[e.row + n_ + i] = tau_[i] / -p_->robot.tau_min()[i] + s;
       }
     } else {
-      for (int i = 0; i < n_; ++i) g[e.row + i] = tau_[i] / p_->robot.tau_max[i] - x[e.u + i];
+      for (int i = 0; i < n_; ++i) g[e.row + i] = tau_[i] / p_->robot.tau_max()[i] - x[e.u + i];
     }
   }
 }
@@ -327,15 +327,15 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
   const int N = intervals();
   Eigen::Index idx = 0;
   for (int k = 1; k <= N; ++k) {
-    jacobian(p_->robot, q_.col(k), ws_, J_);
+    jacobian(*p_->robot.planar(), q_.col(k), ws_, J_);
     for (int r = 0; r < 2; ++r)
       for (int j = 0; j < n_; ++j) v[idx++] = J_(r, j);
   }
   MatrixXd& djt = ad_->D0;
   for (const Continuity& c : cont_) {
     const Vector2d lambda = x.segment(c.lambda, 2);
-    jacobian(p_->robot, q_.col(c.node), ws_, J_);
-    jacobian_transpose_derivative(p_->robot, q_.col(c.node), lambda, djt, ad_->jt);
+    jacobian(*p_->robot.planar(), q_.col(c.node), ws_, J_);
+    jacobian_transpose_derivative(*p_->robot.planar(), q_.col(c.node), lambda, djt, ad_->jt);
     idx = c.jac;
     for (int i = 0; i < n_; ++i) {
       for (std::size_t m = 0; m < c.cols.size(); ++m)
@@ -351,7 +351,7 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
     for (int r = 0; r < (peak ? 2 : 1) * n_; ++r) {
       const int i = r % n_;
       const bool upper = r < n_;
-      const double scale = upper ? 1.0 / p_->robot.tau_max[i] : 1.0 / -p_->robot.tau_min[i];
+      const double scale = upper ? 1.0 / p_->robot.tau_max()[i] : 1.0 / -p_->robot.tau_min()[i];
       for (std::size_t m = 0; m < e.cols.size(); ++m)
         for (int j = 0; j < n_; ++j)
           v[idx++] = scale * (e.cq[m] * dq_(i, j) + e.cqd[m] * dqd_(i, j) + e.cqdd[m] * dqdd_(i, j));
@@ -366,7 +366,7 @@ void Transcription::hessian_values(const VectorXd& x, double obj_factor, const V
   if (hstructure_.empty()) return;
   fill_q(x, q_);
   AdBuffers& ad = *ad_;
-  const PlanarChain& ch = p_->robot;
+  const PlanarChain& ch = *p_->robot.planar();
   auto add_block = [&](const std::vector<int>& idx, const MatrixXd& B) {
     for (int i = 0; i < n_; ++i)
       for (int j = 0; j < n_; ++j)
@@ -492,7 +492,7 @@ VectorXd Transcription::pack(const MatrixXd& q_nodes) const {
   for (const Continuity& c : cont_) {
     apply(c.left, q_, qd_);
     apply(c.right, q_, qdd_);
-    jacobian(p_->robot, q_.col(c.node), ws_, J_);
+    jacobian(*p_->robot.planar(), q_.col(c.node), ws_, J_);
     const Eigen::Matrix2d JJt = J_ * J_.transpose();
     x.segment(c.lambda, 2) = JJt.lu().solve(J_ * (qd_ - qdd_));
   }
@@ -500,7 +500,7 @@ VectorXd Transcription::pack(const MatrixXd& q_nodes) const {
   if (objective_ == PathObjective::sum_squares)
     for (const TorquePoint& e : points_) {
       point_torque(e, q_, qd_, qdd_, tau_);
-      x.segment(e.u, n_) = tau_.cwiseQuotient(p_->robot.tau_max);
+      x.segment(e.u, n_) = tau_.cwiseQuotient(p_->robot.tau_max());
     }
   return x;
 }
@@ -519,7 +519,7 @@ double Transcription::max_path_error(const VectorXd& x) const {
   fill_q(x, q_);
   double err = 0.0;
   for (int k = 0; k <= intervals(); ++k)
-    err = std::max(err, (end_effector(p_->robot, q_.col(k), ws_) - p_->path->eval(t_[k]).x).norm());
+    err = std::max(err, (end_effector(*p_->robot.planar(), q_.col(k), ws_) - p_->path->eval(t_[k]).x).norm());
   return err;
 }
 

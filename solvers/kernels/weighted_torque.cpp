@@ -3,11 +3,12 @@
 #include <cmath>
 
 namespace rrb {
-void WeightedTorqueSolver::resize(int n) {
-  d_ = n > 2 ? n - 2 : 0;
-  lq_.resize(n);
-  Jt_.resize(n, 2);
-  qr_jt_ = Eigen::HouseholderQR<MatrixXd>(n, 2);
+void WeightedTorqueSolver::resize(int n, int m) {
+  m_ = m;
+  d_ = n > m ? n - m : 0;
+  lq_.resize(n, m);
+  Jt_.resize(n, m);
+  qr_jt_ = Eigen::HouseholderQR<MatrixXd>(n, m);
   Z_.resize(n, d_);
   A_.resize(n, d_);
   qr_a_ = Eigen::ColPivHouseholderQR<MatrixXd>(n, d_);
@@ -28,14 +29,13 @@ StepResult WeightedTorqueSolver::solve(const StageData& s, const Ref<const Vecto
     return {};
   }
 
-  // Null space of J: J^T = Q [R; 0], so Q's columns 2..n-1 are orthonormal and orthogonal to the
-  // rows of J. Column k of Z is Q e_(k+2) = H_0 H_1 e_(k+2), formed without the n x n Q.
+  // Null space of J: J^T = Q [R; 0], so Q's columns m..n-1 are orthonormal and orthogonal to the
+  // rows of J. Column k of Z is Q e_(k+m) = H_0 ... H_(m-1) e_(k+m), formed without the n x n Q.
   Jt_ = s.J.transpose();
   qr_jt_.compute(Jt_);
   for (int k = 0; k < d_; ++k) {
-    Z_.col(k).setUnit(k + 2);
-    apply_reflector(qr_jt_, 1, Z_.col(k));
-    apply_reflector(qr_jt_, 0, Z_.col(k));
+    Z_.col(k).setUnit(k + m_);
+    for (int j = m_; j-- > 0;) apply_reflector(qr_jt_, j, Z_.col(k));
   }
 
   // Hollerbach and Suh 1987, minimum (weighted) torque: with q_ddot = q_p + Z y the torque is

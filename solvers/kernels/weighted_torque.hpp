@@ -7,7 +7,7 @@
 // particular solution q_p = J^+ b, an orthonormal basis Z (n x (n-2)) of the null space of J, and
 // the unconstrained least squares (W M Z) y = -W (M q_p + h - c), q_ddot = q_p + Z y. Nothing is
 // squared: the conditioning is that of J and of W M Z, not of the KKT matrix with M^T W^2 M.
-// Every buffer is sized by resize(n); solve() does not allocate on the heap afterwards.
+// Every buffer is sized by resize(n, m); solve() does not allocate on the heap afterwards.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,23 +26,24 @@ class WeightedTorqueSolver {
   // numerically indefinite M; it is not a tuning knob and not an option.
   static constexpr double kMinRcondWMZ = 1e-12;
 
-  void resize(int n);
+  void resize(int n, int m);
   // q_ddot of the problem above at the stage s; Status::singular when sigma_min/sigma_max of J is
   // below min_rcond or W M Z loses rank (q_ddot is then left untouched).
   StepResult solve(const StageData& s, const Ref<const VectorXd>& w, const Ref<const VectorXd>& c, double min_rcond,
                    Ref<VectorXd> qdd);
 
  private:
-  int d_ = 0;                                  // redundancy n - 2 (0 for n <= 2)
+  int m_ = 0;                                  // task rows
+  int d_ = 0;                                  // redundancy n - m (0 for n <= m)
   TaskLQ lq_;                                  // J = L Q, for q_p = J^+ b and the rank of J
-  MatrixXd Jt_;                                // n x 2, J^T
-  Eigen::HouseholderQR<MatrixXd> qr_jt_;       // J^T = Q R; Q's last n-2 columns span null(J)
-  MatrixXd Z_;                                 // n x (n-2), orthonormal null-space basis
-  MatrixXd A_;                                 // n x (n-2), W M Z
+  MatrixXd Jt_;                                // n x m, J^T
+  Eigen::HouseholderQR<MatrixXd> qr_jt_;       // J^T = Q R; Q's last n-m columns span null(J)
+  MatrixXd Z_;                                 // n x (n-m), orthonormal null-space basis
+  MatrixXd A_;                                 // n x (n-m), W M Z
   Eigen::ColPivHouseholderQR<MatrixXd> qr_a_;  // W M Z P = Q R, rank-revealing
   VectorXd qp_;                                // n, J^+ b
   VectorXd r_;                                 // n, -W (M q_p + h - c), then Q^T of it
-  VectorXd y_;                                 // n-2, null-space coordinates
+  VectorXd y_;                                 // n-m, null-space coordinates
 };
 
 }  // namespace rrb

@@ -29,9 +29,9 @@ class HsInertiaPinv final : public LocalMethod {
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
     llt_.compute(MatrixXd::Identity(n, n));  // sizes the factor (a fresh LLT(n) trips -Wmaybe-uninitialized)
-    g_.resize(n, 2);
-    jl_.resize(2, n);
-    lq_.resize(n);
+    g_.resize(n, p.task_dim());
+    jl_.resize(p.task_dim(), n);
+    lq_.resize(n, p.task_dim());
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
@@ -41,8 +41,8 @@ class HsInertiaPinv final : public LocalMethod {
     // With u = L^T q_ddot, min q_ddot^T M q_ddot s.t. J q_ddot = b is min |u|^2 s.t. (J L^-T) u = b,
     // and J M^-1 J^T = (J L^-T)(J L^-T)^T: its lambda ratio is the square of J L^-T's sigma ratio.
     g_ = s.J.transpose();
-    for (int k = 0; k < 2; ++k) llt_.matrixL().solveInPlace(g_.col(k));  // g = L^-1 J^T
-    jl_ = g_.transpose();                                                // J L^-T
+    for (int k = 0; k < s.m; ++k) llt_.matrixL().solveInPlace(g_.col(k));  // g = L^-1 J^T
+    jl_ = g_.transpose();                                                  // J L^-T
     const double rcond = lq_.factorise(jl_);
     if (!(rcond >= options_.min_rcond))  // NaN counts as singular
       return StepResult::failure(Status::singular,
@@ -59,8 +59,8 @@ class HsInertiaPinv final : public LocalMethod {
  private:
   Options options_;
   Eigen::LLT<MatrixXd> llt_;  // Cholesky factor of M
-  MatrixXd g_;                // n x 2, L^-1 J^T
-  Matrix2Xd jl_;              // 2 x n, J L^-T
+  MatrixXd g_;                // n x m, L^-1 J^T
+  MatrixXd jl_;               // m x n, J L^-T
   TaskLQ lq_;                 // of J L^-T
 };
 

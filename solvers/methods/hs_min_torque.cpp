@@ -25,7 +25,7 @@ class HsMinTorque final : public LocalMethod {
 
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
-    solver_.resize(n);
+    solver_.resize(n, p.task_dim());
     w_ = VectorXd::Ones(n);  // W = I
     c_ = VectorXd::Zero(n);  // no offset
   }

@@ -26,10 +26,10 @@ class HsMinTorqueRange final : public LocalMethod {
   explicit HsMinTorqueRange(const Options& o) : options_(o) {}
 
   void reset(const Problem& p) override {
-    solver_.resize(p.robot.dof());
+    solver_.resize(p.robot.dof(), p.task_dim());
     // The loader guarantees tau_max > 0 > tau_min, so tau_half > 0 and W is positive.
-    c_ = 0.5 * (p.robot.tau_max + p.robot.tau_min);                   // tau_mid
-    w_ = (0.5 * (p.robot.tau_max - p.robot.tau_min)).cwiseInverse();  // 1 / tau_half
+    c_ = 0.5 * (p.robot.tau_max() + p.robot.tau_min());                   // tau_mid
+    w_ = (0.5 * (p.robot.tau_max() - p.robot.tau_min())).cwiseInverse();  // 1 / tau_half
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {

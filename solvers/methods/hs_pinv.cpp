@@ -23,7 +23,7 @@ class HsPinv final : public LocalMethod {
   static constexpr MethodFamily kFamily = MethodFamily::hollerbach_suh;
   explicit HsPinv(const Options& o) : options_(o) {}
 
-  void reset(const Problem& p) override { lq_.resize(p.robot.dof()); }
+  void reset(const Problem& p) override { lq_.resize(p.robot.dof(), p.task_dim()); }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
     const double rcond = lq_.factorise(s.J);

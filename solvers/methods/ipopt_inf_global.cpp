@@ -68,7 +68,8 @@ struct IpoptInfGlobalOptions : IpoptOptions {
 // rollout's nodes (O(dt^4)), then projected onto the path.
 MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double>& t) {
   const int n = p.robot.dof();
-  ChainWorkspace ws(p.robot);
+  const PlanarChain& chain = *p.robot.planar();
+  ChainWorkspace ws(chain);
   MatrixXd q(n, static_cast<Eigen::Index>(t.size()));
   const auto& rt = tr.t;
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -82,7 +83,7 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
     const auto ca = static_cast<Eigen::Index>(a), cb = static_cast<Eigen::Index>(b);
     VectorXd qk = (2 * s3 - 3 * s2 + 1) * tr.q.col(ca) + (s3 - 2 * s2 + s) * H * tr.qd.col(ca) +
                   (-2 * s3 + 3 * s2) * tr.q.col(cb) + (s3 - s2) * H * tr.qd.col(cb);
-    project_to_point(p.robot, p.path->eval(t[k]).x, qk, ws);
+    project_to_point(chain, p.path->eval(t[k]).x, qk, ws);
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
   q.col(0) = p.q0;
@@ -91,13 +92,14 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
 
 // q0 carried along the path: each node's positions projected from the previous node's.
 MatrixXd carried(const Problem& p, const std::vector<double>& t) {
-  ChainWorkspace ws(p.robot);
+  const PlanarChain& chain = *p.robot.planar();
+  ChainWorkspace ws(chain);
   MatrixXd q(p.robot.dof(), static_cast<Eigen::Index>(t.size()));
   VectorXd qk = p.q0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (k > 0) {
       VectorXd trial = qk;
-      if (project_to_point(p.robot, p.path->eval(t[k]).x, trial, ws)) qk = trial;
+      if (project_to_point(chain, p.path->eval(t[k]).x, trial, ws)) qk = trial;
     }
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
@@ -112,6 +114,11 @@ class IpoptInfGlobal final : public PathMethod {
 
   PathResult solve(const Problem& p, const PathContext& context) override {
     PathResult res;
+    if (!p.robot.planar()) {  // the transcription's derivatives are the planar model's
+      res.status = Status::solver_error;
+      res.message = "ipopt-inf-global runs on planar chains only (spatial arms are not transcribed yet)";
+      return res;
+    }
     std::unique_ptr<Transcription> tr;
     try {
       tr = std::make_unique<Transcription>(p, options_.nodes, options_.objective,

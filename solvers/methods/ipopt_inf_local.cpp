@@ -35,8 +35,8 @@ class IpoptInfLocal final : public LocalMethod {
   explicit IpoptInfLocal(const Options& o) : options_(o), solver_(settings(o)) {}
 
   void reset(const Problem& p) override {
-    lp_ = InfNormLp(p.robot);
-    lq_.resize(p.robot.dof());
+    lp_ = InfNormLp(p.robot, p.task_dim());
+    lq_.resize(p.robot.dof(), p.task_dim());
     x0_.resize(p.robot.dof() + 1);
     qdd_.resize(p.robot.dof());
     iterations_ = 0;

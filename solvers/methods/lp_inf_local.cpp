@@ -35,6 +35,8 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/QR>
+
 #include "solvers/backends/small_lp.hpp"
 #include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
@@ -92,13 +94,16 @@ class LpInfLocal final : public LocalMethod {
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
     n_ = n;
-    builder_ = InfNormLp(p.robot);
-    lq_.resize(n);
+    builder_ = InfNormLp(p.robot, p.task_dim());
+    lq_.resize(n, p.task_dim());
     qdd0_.resize(n);
-    lp_.resize(n + 1, 2, 2 * n, options_.refactor_every);
+    const int m = p.task_dim();
+    lp_.resize(n + 1, m, 2 * n, options_.refactor_every);
     lp_.c.setZero();
     lp_.c[n] = 1.0;
-    warm_basis_.resize(n - 1);
+    warm_basis_.resize(n + 1 - m);
+    free_.resize(m);
+    qr_j_ = Eigen::ColPivHouseholderQR<MatrixXd>(m, n);
     have_warm_ = false;
     solves_ = iterations_ = warm_starts_ = cold_starts_ = degenerate_ = dual_continuations_ = dual_pivots_ = 0;
   }
@@ -170,21 +175,26 @@ class LpInfLocal final : public LocalMethod {
         peak_row = k;
       }
     }
-    // The pair of columns of J with the largest |2 x 2 minor| stays free.
-    int a = 0, c = 1;
-    double best = -1.0;
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) {
-        const double d = std::abs(s.J(0, i) * s.J(1, j) - s.J(0, j) * s.J(1, i));
-        if (d > best) {
-          best = d;
-          a = i;
-          c = j;
+    // m columns of J with a well-conditioned square minor stay free: for m = 2 the pair with the
+    // largest |2 x 2 minor|, otherwise the first m pivots of a column-pivoted QR of J (greedy).
+    if (s.m == 2) {
+      double best = -1.0;
+      free_ << 0, 1;
+      for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+          const double d = std::abs(s.J(0, i) * s.J(1, j) - s.J(0, j) * s.J(1, i));
+          if (d > best) {
+            best = d;
+            free_ << i, j;
+          }
         }
-      }
+    } else {
+      qr_j_.compute(s.J);
+      free_ = qr_j_.colsPermutation().indices().head(s.m);
+    }
     int r = 0;
     for (int j = 0; j < n; ++j)
-      if (j != a && j != c) lp_.basis[r++] = 2 * n + j;  // fixed coordinate j
+      if ((free_.array() != j).all()) lp_.basis[r++] = 2 * n + j;  // fixed coordinate j
     lp_.basis[r] = peak_row;
     lp_.fixed.head(n) = qdd0_;
     lp_.fixed[n] = 0.0;
@@ -198,6 +208,8 @@ class LpInfLocal final : public LocalMethod {
   VectorXd qdd0_;
   SmallLp lp_;
   Eigen::VectorXi warm_basis_;
+  Eigen::VectorXi free_;                       // m coordinates of q_ddot left free in the cold start
+  Eigen::ColPivHouseholderQR<MatrixXd> qr_j_;  // of J (m x n), to choose them for m > 2
   bool have_warm_ = false;
   long solves_ = 0, iterations_ = 0, warm_starts_ = 0, cold_starts_ = 0, degenerate_ = 0;
   long dual_continuations_ = 0, dual_pivots_ = 0;

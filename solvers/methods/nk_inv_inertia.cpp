@@ -29,10 +29,10 @@ class NkInvInertia final : public LocalMethod {
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
     llt_.compute(MatrixXd::Identity(n, n));  // sizes the factor (a fresh LLT(n) trips -Wmaybe-uninitialized)
-    g_.resize(n, 2);
-    jl_.resize(2, n);
+    g_.resize(n, p.task_dim());
+    jl_.resize(p.task_dim(), n);
     c_.resize(n);
-    lq_.resize(n);
+    lq_.resize(n, p.task_dim());
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
@@ -42,15 +42,16 @@ class NkInvInertia final : public LocalMethod {
     // With u = L^T q_ddot and c = L^-1 h: tau^T M^-1 tau = |L^-1 (M q_ddot + h)|^2 = |u + c|^2, and
     // J q_ddot = b is A u = b with A = J L^-T. The minimiser is u = A^+ (b + A c) - c.
     g_ = s.J.transpose();
-    for (int k = 0; k < 2; ++k) llt_.matrixL().solveInPlace(g_.col(k));  // L^-1 J^T
-    jl_ = g_.transpose();                                                // A = J L^-T
+    for (int k = 0; k < s.m; ++k) llt_.matrixL().solveInPlace(g_.col(k));  // L^-1 J^T
+    jl_ = g_.transpose();                                                  // A = J L^-T
     const double rcond = lq_.factorise(jl_);
     if (!(rcond >= options_.min_rcond))
       return StepResult::failure(Status::singular,
                                  "J M^-1 J^T is singular (sqrt(lambda_min/lambda_max) = " + format_number(rcond) + ")");
     c_ = s.h;
     llt_.matrixL().solveInPlace(c_);
-    const Vector2d rhs = s.b + jl_ * c_;
+    TaskVector rhs = s.b;
+    rhs.noalias() += jl_ * c_;
     lq_.min_norm_solve(rhs, qdd);
     qdd -= c_;
     llt_.matrixU().solveInPlace(qdd);  // q_ddot = L^-T u
@@ -63,7 +64,7 @@ class NkInvInertia final : public LocalMethod {
   Options options_;
   Eigen::LLT<MatrixXd> llt_;
   MatrixXd g_;
-  Matrix2Xd jl_;
+  MatrixXd jl_;
   VectorXd c_;
   TaskLQ lq_;
 };

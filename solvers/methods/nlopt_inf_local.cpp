@@ -59,14 +59,14 @@ class NloptInfLocal final : public LocalMethod {
 
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
-    lp_ = InfNormLp(p.robot);
-    lq_.resize(n);
+    lp_ = InfNormLp(p.robot, p.task_dim());
+    lq_.resize(n, p.task_dim());
     qdd_.resize(n);
     have_previous_ = false;
     previous_.resize(n + 1);
     solves_ = evaluations_ = warm_starts_ = 0;
 
-    // The problem's callbacks read lp_'s current stage (C, hi; rows 0-1 the task, the rest the
+    // The problem's callbacks read lp_'s current stage (C, hi; rows 0..m-1 the task, the rest the
     // torque bounds), each row scaled per stage so that one fixed tolerance is relative: the task
     // rows by 1 / (1 + |b|) (the suite's exact tracking is 1e-9 of that), the torque rows by
     // 1 / (limit (1 + t0)), t0 the start's peak (an upper bound on the optimum). A fixed absolute
@@ -84,16 +84,17 @@ class NloptInfLocal final : public LocalMethod {
       }
       return x[n];
     };
-    nlp_.equality.tol = VectorXd::Constant(2, kTol);
-    nlp_.equality.c = [this](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> c,
-                             Eigen::Ref<RowMajorMatrixXd> jac) {
-      c.noalias() = lp_.C().topRows(2) * x;
-      c -= lp_.hi().head(2);
+    const int m = p.task_dim();
+    nlp_.equality.tol = VectorXd::Constant(m, kTol);
+    nlp_.equality.c = [this, m](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> c,
+                                Eigen::Ref<RowMajorMatrixXd> jac) {
+      c.noalias() = lp_.C().topRows(m) * x;
+      c -= lp_.hi().head(m);
       c *= task_scale_;
-      if (jac.size() > 0) jac = task_scale_ * lp_.C().topRows(2);
+      if (jac.size() > 0) jac = task_scale_ * lp_.C().topRows(m);
     };
     limit_.resize(2 * n);
-    limit_ << p.robot.tau_max, p.robot.tau_min.cwiseAbs();
+    limit_ << p.robot.tau_max(), p.robot.tau_min().cwiseAbs();
     torque_scale_.resize(2 * n);
     nlp_.inequality.tol = VectorXd::Constant(2 * n, kTol);
     nlp_.inequality.c = [this, n](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd> c,
@@ -119,7 +120,8 @@ class NloptInfLocal final : public LocalMethod {
     // ... or the previous stage's solution moved onto this stage's task (its nearest point on
     // J q_ddot = b) when that starts lower: a sensible start is feasible and no worse than the cold one.
     if (options_.warm_start && have_previous_) {
-      const Vector2d r = s.b - s.J * previous_.head(n);
+      TaskVector r = s.b;
+      r.noalias() -= s.J * previous_.head(n);
       lq_.min_norm_solve(r, qdd_);
       qdd_ += previous_.head(n);
       const double t_warm = lp_.peak_of(s, qdd_);

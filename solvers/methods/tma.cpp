@@ -1,5 +1,5 @@
 // tma: the torque modification algorithm, the paper's algorithm 2 (Sadigh and Tahmasian, sections
-// 3-4; docs/methods.md). Impose d = n - 2 torque relations fixed at their values in a reference torque
+// 3-4; docs/methods.md). Impose d = n - m torque relations fixed at their values in a reference torque
 // tau* that meets the band (eq. 12); eq. 7 is then square and tracking is exact. When a torque
 // leaves the band, the modification loop (eqs. 15-17) brings the torques back into it and the
 // relations are re-planned from the new tau*.
@@ -94,9 +94,10 @@ class Tma final : public LocalMethod {
   explicit Tma(const Options& o) : options_(o) {}
 
   void reset(const Problem& p) override {
-    chain_ = &p.robot;
+    robot_ = &p.robot;
     const int n = p.robot.dof();
-    d_ = n - 2;
+    m_ = p.task_dim();
+    d_ = n - m_;
     planned_ = false;
     tau_ref_.resize(n);
     pairs_.assign(static_cast<std::size_t>(std::max(d_, 0)), {0, 0});
@@ -105,16 +106,16 @@ class Tma final : public LocalMethod {
     rhs7_.resize(n);
     lu_ = Eigen::PartialPivLU<MatrixXd>(n);
     lu_rcond_.resize(n);
-    A15_.resize(n + 2, 2 * n - 1);
-    rhs15_.resize(n + 2);
+    A15_.resize(n + m_, 2 * n - 1);
+    rhs15_.resize(n + m_);
     z_.resize(2 * n - 1);
     best_tau_.resize(n);
     best_qdd_.resize(n);
-    cod_ = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(n + 2, 2 * n - 1);
+    cod_ = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(n + m_, 2 * n - 1);
     qdd_.resize(n);
     tau_.resize(n);
     tn_.resize(n);
-    lq_.resize(n);
+    lq_.resize(n, p.task_dim());
     modifications_ = 0;
     loop_iterations_ = 0;
     accepted_unconverged_ = 0;
@@ -123,7 +124,7 @@ class Tma final : public LocalMethod {
   }
 
   StepResult begin_step(const StageData& s, EventLog& events) override {
-    if (d_ < 1) return StepResult::failure(Status::infeasible, "TMA needs a redundant arm (n > 2)");
+    if (d_ < 1) return StepResult::failure(Status::infeasible, "TMA needs a redundant arm (n > m)");
     // Step 1: the minimum-norm start; afterwards the torques of the current relations.
     if (!planned_) {
       if (!(lq_.factorise(s.J) >= 1e-12)) return StepResult::failure(Status::singular, "J has lost rank");
@@ -133,7 +134,7 @@ class Tma final : public LocalMethod {
     } else if (StepResult r = solve_eq7(s, qdd_, tau_); !r.ok()) {
       return r;
     }
-    normalised_torque(*chain_, tau_, tn_);
+    normalised_torque(*robot_, tau_, tn_);
     if (!planned_ && load_mean(tn_) < options_.eps_min) return {};  // at rest: stay minimum-norm
     if (planned_ && in_band(tn_, options_.r)) {
       if (last_rcond_ >= options_.replan_rcond) return {};
@@ -214,12 +215,12 @@ class Tma final : public LocalMethod {
       A15_.topLeftCorner(n, n) = s.M;
       for (Eigen::Index i = 0, c = n; i < n; ++i)
         if (i != j) A15_(i, c++) = -1.0;
-      A15_.bottomLeftCorner(2, n) = s.J;
+      A15_.bottomLeftCorner(m_, n) = s.J;
       rhs15_.head(n) = -s.h;
       rhs15_[j] += tau_j;
-      rhs15_.tail(2) = s.b;
+      rhs15_.tail(m_) = s.b;
       cod_.compute(A15_);
-      if (cod_.rank() < n + 2)
+      if (cod_.rank() < n + m_)
         return StepResult::failure(Status::singular, "eq. 15 is rank deficient in the modification loop");
       if (options_.step == StepRule::min_norm) {
         z_ = cod_.solve(rhs15_);  // minimum-norm solution (eq. 17)
@@ -233,7 +234,7 @@ class Tma final : public LocalMethod {
       }
       qdd_ = z_.head(n);
       for (Eigen::Index i = 0, c = n; i < n; ++i) tau_[i] = i == j ? tau_j : z_[c++];
-      normalised_torque(*chain_, tau_, tn_);
+      normalised_torque(*robot_, tau_, tn_);
       ++iterations;
       if (in_band(tn_, options_.r)) return {};
       if (const double e = excursion(tn_); e < best && tn_.cwiseAbs().maxCoeff() <= peak0) {
@@ -247,7 +248,7 @@ class Tma final : public LocalMethod {
     }
     tau_ = best_tau_;
     qdd_ = best_qdd_;
-    normalised_torque(*chain_, tau_, tn_);
+    normalised_torque(*robot_, tau_, tn_);
     std::string state = "q = [";
     for (Eigen::Index i = 0; i < n; ++i) state += (i ? ", " : "") + format_number(s.q[i]);
     state += "], best beta = " + format_number(load_deviation(tn_));
@@ -337,8 +338,8 @@ class Tma final : public LocalMethod {
   // Reciprocal condition estimate of the row-equilibrated eq. 7 with the current L_ (factorises it).
   double eq7_rcond(const StageData& s) {
     const Eigen::Index n = s.q.size();
-    A7_.topRows(2) = s.J;
-    rhs7_.head(2) = s.b;
+    A7_.topRows(m_) = s.J;
+    rhs7_.head(m_) = s.b;
     A7_.bottomRows(d_).noalias() = L_ * s.M;
     rhs7_.tail(d_).noalias() = -L_ * s.h;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -367,8 +368,9 @@ class Tma final : public LocalMethod {
   }
 
   Options options_;
-  const PlanarChain* chain_ = nullptr;
-  int d_ = 0;
+  const Robot* robot_ = nullptr;
+  int m_ = 2;  // task rows
+  int d_ = 0;  // redundancy n - m: the number of torque relations
   bool planned_ = false;
   VectorXd tau_ref_;
   std::vector<std::pair<int, int>> pairs_;

@@ -32,17 +32,18 @@ class WeightedPinv final : public LocalMethod {
 
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
-    chain_ = &p.robot;
+    const int m = p.task_dim();
+    robot_ = &p.robot;
     sign_ = VectorXd::Zero(n);
-    A_.resize(n + 1, n);
-    rhs_.resize(n + 1);
+    A_.resize(m + n - 1, n);
+    rhs_.resize(m + n - 1);
     L_.resize(n - 1, n);
     qdd_.resize(n);
     tau_.resize(n);
-    lq_.resize(n);
-    qr_ = Eigen::ColPivHouseholderQR<MatrixXd>(n + 1, n);
+    lq_.resize(n, p.task_dim());
+    qr_ = Eigen::ColPivHouseholderQR<MatrixXd>(m + n - 1, n);
     qr_.setThreshold(options_.min_rcond);
-    work_.resize(n + 1);
+    work_.resize(m + n - 1);
     sign_changes_ = 0;
   }
 
@@ -79,18 +80,18 @@ class WeightedPinv final : public LocalMethod {
 
  private:
   StepResult solve(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) {
-    const PlanarChain& c = *chain_;
+    const VectorXd &hi = robot_->tau_max(), &lo = robot_->tau_min();
     const Eigen::Index n = s.q.size();
     // Load rows: s_i tau_i / lim_i - s_{i+1} tau_{i+1} / lim_{i+1} = 0 (alpha = 0), lim on the sign's side.
     L_.setZero();
     for (Eigen::Index i = 0; i + 1 < n; ++i) {
-      L_(i, i) = sign_[i] / (sign_[i] > 0 ? c.tau_max[i] : -c.tau_min[i]);
-      L_(i, i + 1) = -sign_[i + 1] / (sign_[i + 1] > 0 ? c.tau_max[i + 1] : -c.tau_min[i + 1]);
+      L_(i, i) = sign_[i] / (sign_[i] > 0 ? hi[i] : -lo[i]);
+      L_(i, i + 1) = -sign_[i + 1] / (sign_[i + 1] > 0 ? hi[i + 1] : -lo[i + 1]);
     }
     // [w J; L M] q_ddot ~= [w b; -L h]  (eq. 11, with B = I).
-    A_.topRows(2) = options_.w * s.J;
+    A_.topRows(s.m) = options_.w * s.J;
     A_.bottomRows(n - 1).noalias() = L_ * s.M;
-    rhs_.head(2) = options_.w * s.b;
+    rhs_.head(s.m) = options_.w * s.b;
     rhs_.tail(n - 1).noalias() = -L_ * s.h;
     // Full column rank is required, so the least-squares solution is that of the column-pivoted QR
     // (a complete orthogonal decomposition adds nothing at full rank).
@@ -105,7 +106,7 @@ class WeightedPinv final : public LocalMethod {
   }
 
   Options options_;
-  const PlanarChain* chain_ = nullptr;
+  const Robot* robot_ = nullptr;
   VectorXd sign_;
   MatrixXd A_, L_;
   VectorXd rhs_, qdd_, tau_, work_;
