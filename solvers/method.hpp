@@ -1,11 +1,11 @@
 // The one solver interface and the registry of methods by name.
 //
-// A local method gives q_ddot and tau at a state; the shared rollout (bench/rollout.hpp) integrates
+// A local method gives q_ddot and tau at a state; the shared rollout (bench/run/rollout.hpp) integrates
 // it with RK4, calling evaluate() at every stage. A stateful method (TMA's reference torques, a sign
 // pattern) changes its mode only in begin_step(), which the rollout calls once at the start of each
 // step, so all four stages of a step see the same mode.
 //
-// Adding a method: one .cpp file in solvers/ with an Options struct (see options.hpp), a class
+// Adding a method: one .cpp file in solvers/methods/ with an Options struct (see options.hpp), a class
 // deriving from LocalMethod with a constructor taking the Options, and one line
 //     RRB_REGISTER_LOCAL_METHOD(MyMethod, "my-method", "one-line summary");
 #pragma once

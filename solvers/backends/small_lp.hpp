@@ -1,7 +1,7 @@
 // A dense primal simplex for small linear programmes with free variables, in active-set form:
 //   min c^T x   s.t.   A x = b  (me rows),   G x <= g  (mi rows),   x in R^nv,
 // for a few dozen rows at most (lp-inf-local: nv = n + 1, me = 2, mi = 2n). Allocation-free once
-// resize() has sized it.
+// resize() has sized it. Measurements (pivots, warm starts, accuracy): docs/performance-lp.md.
 //
 // The method moves from vertex to vertex. A vertex is a working set ("basis") of nv - me rows
 // that, with the rows of A, make a nonsingular square matrix B; x solves B x = [b; rhs of the

@@ -1,5 +1,5 @@
 // lp-inf-local: the local infinity-norm problem (docs/methods.md, "Infinity-norm formulations") at every
-// RK4 stage, solved exactly by a dense simplex of its own (solvers/small_lp.hpp); the same LP as
+// RK4 stage, solved exactly by a dense simplex of its own (solvers/backends/small_lp.hpp); the same LP as
 // ipopt-inf-local and nlopt-inf-local, with each torque row divided by its limit:
 //   x = (q_ddot, t):  min t  s.t.  J q_ddot = b,
 //                     (M_i q_ddot + h_i) / tau_max_i <= t,   -(M_i q_ddot + h_i) / |tau_min_i| <= t.
@@ -8,18 +8,17 @@
 // Cold start: q_ddot0 = J^+ b and t0 = its peak |tau'| is feasible, and it is a vertex of the
 // simplex's working set {J rows; the row that attains the peak; q_ddot_j fixed for the n - 2
 // joints outside the best-conditioned pair of columns of J (the 2 x 2 minor of largest |det|)}.
-// The simplex drops the fixed coordinates as it goes, so it ends on a vertex of torque rows; from
-// random states that takes about n pivots (measured: 1.05, 2.05, 7.9, 14.4, 36 for n = 3, 4, 8,
-// 16, 32), each an O(n^2) update of the basis factorisation (small_lp.hpp). Ties (several torque
-// rows at the peak, both rows of a joint at t = 0) make degenerate pivots; after the first one the
-// simplex follows Bland's rule, which cannot cycle (small_lp.hpp).
+// The simplex drops the fixed coordinates as it goes, so it ends on a vertex of torque rows, in
+// about n pivots from a random state, each an O(n^2) update of the basis factorisation
+// (small_lp.hpp). Ties (several torque rows at the peak, both rows of a joint at t = 0) make
+// degenerate pivots; after the first one the simplex follows Bland's rule, which cannot cycle.
 // Warm start: the optimal set of active torque rows of the previous solve. Along a path it is
 // almost always still optimal (one factorisation, one feasibility check, one multiplier solve, no
-// pivot; measured: 3581 of 3585 stages on paper-3r, 790 of 801 on chain-8-gravity's first 0.2 s),
-// or a pivot away. When the new stage makes it primal infeasible (a row outside it became
+// pivot), or a pivot away. When the new stage makes it primal infeasible (a row outside it became
 // violated) its multipliers, which depend on J and M alone, have usually stayed >= 0, and the dual
 // simplex continues from it (small_lp.hpp), a pivot or two instead of the ~n of a cold restart.
-// When it is singular, or neither primal nor dual feasible, the solve starts cold.
+// When it is singular, or neither primal nor dual feasible, the solve starts cold. How many pivots
+// and how often the warm basis holds, measured: docs/performance-lp.md.
 //
 // The warm basis is a cache of the last solve, not a mode: it changes the work, not the answer,
 // wherever the LP's optimal q_ddot is unique (the generic case), because the answer is computed
