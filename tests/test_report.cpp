@@ -25,6 +25,7 @@
 #include "bench/run/method_spec.hpp"
 #include "bench/run/runner.hpp"
 #include "problems/io/problem_file.hpp"
+#include "problems/io/text.hpp"
 
 namespace rrb {
 namespace {
@@ -771,6 +772,23 @@ TEST(Report, MissingGnuplotIsAClearError) {
   }
   setenv("PATH", saved.c_str(), 1);
   fs::remove_all(dir);
+}
+
+// Numbers in the report's tables and titles come from problems/io/text.hpp, as everywhere else: a
+// missing value (NaN) is a dash in a cell, an infinite one says so, fixed decimals have no
+// non-finite form.
+TEST(Report, NumbersInCellsAndLabels) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(format_cell(0.123456789), "0.1235");
+  EXPECT_EQ(format_cell(1.5e-9, 3), "1.5e-09");
+  EXPECT_EQ(format_cell(nan), "-");
+  EXPECT_EQ(format_cell(inf), "inf");
+  EXPECT_EQ(format_cell(-inf), "-inf");
+  EXPECT_EQ(format_number(nan), "nan");  // a message keeps saying what the value was
+  EXPECT_EQ(format_fixed(0.12345), "0.123");
+  EXPECT_EQ(format_fixed(12.7, 0), "13");
+  EXPECT_EQ(format_fixed(inf), "-");
+  EXPECT_EQ(format_fixed(nan, 4), "-");
 }
 
 // A file that is not a results document stops at the record reader (the report takes a

@@ -1,17 +1,14 @@
 #include "bench/record/csv.hpp"
 
-#include <cstdio>
 #include <set>
 #include <sstream>
+
+#include "problems/io/text.hpp"
 
 namespace rrb {
 namespace {
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string number(double v) { return format_number(v, 17); }  // exact: a double read back is the same double
 
 std::string value_text(const nlohmann::json& v) {
   if (v.is_null()) return "";

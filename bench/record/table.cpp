@@ -5,12 +5,6 @@
 #include "problems/io/text.hpp"
 
 namespace rrb {
-namespace {
-
-std::string cell(double v, int precision = 4) { return format_number(v, precision); }
-
-}  // namespace
-
 std::string markdown_table(const std::vector<RunRecord>& runs) {
   std::ostringstream o;
   o << "| problem | method | status | eps mean | beta mean | peak abs(tau') | limit viol. | path err max (m) "
@@ -24,9 +18,10 @@ std::string markdown_table(const std::vector<RunRecord>& runs) {
       continue;
     }
     const RunSummary& s = r.summary;
-    o << cell(s.eps_mean) << " | " << cell(s.beta_mean) << " | " << cell(s.tau_norm_peak) << " | " << s.limit_violations
-      << " | " << cell(s.path_error_max, 3) << " | " << cell(s.time_per_step.median_us, 3) << " | "
-      << cell(s.time_per_step.p95_us, 3) << " | " << cell(s.time_total_s, 3) << " |\n";
+    o << format_cell(s.eps_mean) << " | " << format_cell(s.beta_mean) << " | " << format_cell(s.tau_norm_peak) << " | "
+      << s.limit_violations << " | " << format_cell(s.path_error_max, 3) << " | "
+      << format_cell(s.time_per_step.median_us, 3) << " | " << format_cell(s.time_per_step.p95_us, 3) << " | "
+      << format_cell(s.time_total_s, 3) << " |\n";
   }
   return o.str();
 }

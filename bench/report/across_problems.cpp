@@ -102,14 +102,14 @@ void draw_profile(Report& rep, const Profile& pr) {
      << " on which the method's " << pr.metric
      << " is within a factor tau of the best method's; a failure never counts as solved, so rho at "
         "the right end (solved) is the success rate.\n\n| method |";
-  for (double tau : kProfileTaus) md << " rho(" << fmt(tau) << ") |";
+  for (double tau : kProfileTaus) md << " rho(" << format_cell(tau) << ") |";
   md << " solved |\n|---|";
   for (std::size_t i = 0; i <= std::size(kProfileTaus); ++i) md << "---:|";
   md << "\n";
   for (const auto& [label, ratios] : pr.ratios) {
     md << "| " << cell_text(label) << " |";
-    for (double tau : kProfileTaus) md << " " << fixed(profile_at(ratios, tau)) << " |";
-    md << " " << fixed(profile_at(ratios, kInf)) << " |\n";
+    for (double tau : kProfileTaus) md << " " << format_fixed(profile_at(ratios, tau)) << " |";
+    md << " " << format_fixed(profile_at(ratios, kInf)) << " |\n";
   }
   md << "\n";
 
@@ -123,7 +123,7 @@ void draw_profile(Report& rep, const Profile& pr) {
   p.ylabel = "fraction of problems, rho(tau)";
   p.logx = 2;
   const double xmax = std::max(2.0, pr.max_finite * 1.5);
-  p.settings = {"set xrange [1:" + fmt(xmax, 6) + "]", "set yrange [0:1.05]", "set key outside right top"};
+  p.settings = {"set xrange [1:" + format_cell(xmax, 6) + "]", "set yrange [0:1.05]", "set key outside right top"};
   // Methods with the same ratios on every problem have the same curve: drawn once, named together.
   std::vector<std::string> labels;
   std::vector<std::vector<double>> curves;
@@ -167,10 +167,11 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
         "`ok`. Mean beta (mean over the ok runs of each run's mean beta), peak abs(tau') and max path error (largest "
         "over the ok runs) use ok runs only. Time per step: the shifted geometric mean exp(mean(ln(t + s))) - s of "
         "the runs' median times per step, shift s = "
-     << fmt(kTimeShiftUs) << " us, over the problems each method ran on, with every failure counted at a penalty: "
+     << format_cell(kTimeShiftUs)
+     << " us, over the problems each method ran on, with every failure counted at a penalty: "
      << "its time limit spread over a full run (limit / repeat / steps of an ok run of the same kind on that problem) "
         "when the run records a limit (a suite cell's `time_limit_s`), otherwise "
-     << fmt(kPenaltyFactor)
+     << format_cell(kPenaltyFactor)
      << " times the worst time per step of an ok run on that problem (of any problem when "
         "none succeeded there). x fastest: that mean over the smallest of the column.\n\n";
   std::map<std::string, double> sgm;
@@ -206,9 +207,10 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
         err = std::isfinite(err) ? std::max(err, r->path_error_max) : r->path_error_max;
     }
     const double n = static_cast<double>(by_problem.size());
-    md << "| " << cell_text(label) << " | " << by_problem.size() << " | " << ok << " | " << fixed(100.0 * ok / n, 0)
-       << "% | " << fmt(beta_n ? beta_sum / beta_n : kNaN) << " | " << fmt(peak) << " | " << fmt(err, 3) << " | "
-       << fmt(sgm[label]) << " | " << fmt(sgm[label] / fastest, 3) << " | " << penalised[label] << " |\n";
+    md << "| " << cell_text(label) << " | " << by_problem.size() << " | " << ok << " | "
+       << format_fixed(100.0 * ok / n, 0) << "% | " << format_cell(beta_n ? beta_sum / beta_n : kNaN) << " | "
+       << format_cell(peak) << " | " << format_cell(err, 3) << " | " << format_cell(sgm[label]) << " | "
+       << format_cell(sgm[label] / fastest, 3) << " | " << penalised[label] << " |\n";
   }
   md << "\n";
   if (!all_comparable)

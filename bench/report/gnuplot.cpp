@@ -8,11 +8,12 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "problems/io/text.hpp"
 
 namespace rrb::gnuplot {
 namespace fs = std::filesystem;
@@ -155,15 +156,10 @@ void write_data(const fs::path& file, const std::vector<std::string>& header,
   const std::size_t rows = columns.empty() ? 0 : columns.front().size();
   for (const auto& c : columns)
     if (c.size() != rows) throw std::logic_error(file.string() + ": columns of different lengths");
-  char buf[32];
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       const double v = columns[c][r];
-      if (std::isfinite(v))
-        std::snprintf(buf, sizeof buf, "%.9g", v);
-      else
-        std::snprintf(buf, sizeof buf, "NaN");
-      o << (c ? " " : "") << buf;
+      o << (c ? " " : "") << (std::isfinite(v) ? format_number(v, 9) : "NaN");
     }
     o << "\n";
   }

@@ -120,7 +120,7 @@ void history_figure(Report& rep, const Run& r, std::size_t floored) {
     load.lines.push_back(
         {mods, "1:3", "", "beta after a modification", "points pt 7 ps 0.4 lc rgb '" + colour(2) + "'"});
   err.title = "path error" + std::string(floored ? " (" + count(floored, "node") + " at or below " +
-                                                       fmt(kPathErrorFloor) + " m drawn there)"
+                                                       format_cell(kPathErrorFloor) + " m drawn there)"
                                                  : "");
   err.ylabel = "|f(q) - X_des| (m)";
   err.logy = 10;
@@ -135,7 +135,8 @@ void history_figure(Report& rep, const Run& r, std::size_t floored) {
   rep.figure(f,
              "Torques against their limits (top left), how evenly they are shared (top right: beta = 0 is an even "
              "share), tracking (bottom left) and the motion (bottom right)" +
-                 std::string(floored ? "; path error zeros are drawn at " + fmt(kPathErrorFloor) + " m" : "") + ".");
+                 std::string(floored ? "; path error zeros are drawn at " + format_cell(kPathErrorFloor) + " m" : "") +
+                 ".");
 }
 
 struct Overlay {
@@ -201,9 +202,9 @@ void overlay_figure(Report& rep, const std::string& problem, const std::vector<c
   }
   Figure f;
   f.name = rep.unique("overlay-" + slug(problem) + "-" + o.name);
-  const std::string what =
-      o.title +
-      (o.column == &HistoryColumns::path_error && floored ? " (zeros drawn at " + fmt(kPathErrorFloor) + " m)" : "");
+  const std::string what = o.title + (o.column == &HistoryColumns::path_error && floored
+                                          ? " (zeros drawn at " + format_cell(kPathErrorFloor) + " m)"
+                                          : "");
   f.title = problem + ": " + what + " by method family";
   f.cols = panels.size() > 1 ? 2 : 1;
   f.rows = f.cols == 1 ? 1 : static_cast<int>((panels.size() + 1) / 2);
@@ -226,7 +227,7 @@ void overlay_figure(Report& rep, const std::string& problem, const std::vector<c
     }
     f.panels.push_back(std::move(p));
   }
-  rep.figure(f, o.look_at + " Curves equal to within a relative " + fmt(kCoincideRtol) +
+  rep.figure(f, o.look_at + " Curves equal to within a relative " + format_cell(kCoincideRtol) +
                     " are drawn once, named together (a = b).");
 }
 
@@ -271,7 +272,7 @@ void section_histories(Report& rep, const std::vector<Run>& runs) {
   md << "## Histories\n\n"
      << "Runs recorded with series (`--series`), per problem: first the methods against each other, then each run. "
         "Path errors are drawn on logarithmic axes, with exact zeros drawn at "
-     << fmt(kPathErrorFloor) << " m.\n\n";
+     << format_cell(kPathErrorFloor) << " m.\n\n";
   for (const auto& key : problems.keys) {
     std::vector<const Run*> with_series;
     for (const Run& r : runs)

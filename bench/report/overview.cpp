@@ -58,9 +58,10 @@ void section_overview(Report& rep, const ResultsDocument& doc, const std::string
         "| us/step median | series | message |\n|---:|---|---:|---|---|---:|---:|---:|---:|---:|---|---|\n";
   for (const Run& r : runs) {
     md << "| " << r.index << " | " << cell_text(r.problem()) << " | " << (r.dof ? std::to_string(r.dof) : "-") << " | "
-       << cell_text(r.display) << " | " << cell_text(r.status) << " | " << fmt(r.eps_mean) << " | " << fmt(r.beta_mean)
-       << " | " << fmt(r.peak) << " | " << fmt(r.path_error_max, 3) << " | " << fmt(r.time_us, 3) << " | "
-       << (r.has_series ? "yes" : "no") << " | " << cell_text(r.record->message) << " |\n";
+       << cell_text(r.display) << " | " << cell_text(r.status) << " | " << format_cell(r.eps_mean) << " | "
+       << format_cell(r.beta_mean) << " | " << format_cell(r.peak) << " | " << format_cell(r.path_error_max, 3) << " | "
+       << format_cell(r.time_us, 3) << " | " << (r.has_series ? "yes" : "no") << " | " << cell_text(r.record->message)
+       << " |\n";
   }
   md << "\n";
 }

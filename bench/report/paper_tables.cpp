@@ -53,7 +53,7 @@ bool is_paper_tma(const Run& r) {
 void table1(Report& rep, const Run& t1, double default_r) {
   auto& md = rep.md;
   md << "### Table 1: eps and beta before and after each TMA modification (" << cell_text(t1.label())
-     << ", r = " << fmt(default_r) << ")\n\n"
+     << ", r = " << format_cell(default_r) << ")\n\n"
      << "Side by side by order, not by time: the suite's modifications happen at other times than the paper's "
         "(its torque limits are the suite's reading, README). Shown: every modification that reached the band and "
         "the first two that did not (at most 12).\n\n"
@@ -69,14 +69,14 @@ void table1(Report& rep, const Run& t1, double default_r) {
     const bool conv = data_converged(e);
     if (!conv && ++unconverged == 1) first_unconverged = e.t;
     if (rows >= 12 || (!conv && unconverged > 2)) continue;
-    md << "| " << rows + 1 << " | " << fixed(e.t) << " | " << fixed(data_number(e, "eps_before")) << " | "
-       << fixed(data_number(e, "beta_before")) << " | " << fixed(data_number(e, "eps_after")) << " | "
-       << fixed(data_number(e, "beta_after")) << " | " << fmt(data_number(e, "iterations")) << " | "
+    md << "| " << rows + 1 << " | " << format_fixed(e.t) << " | " << format_fixed(data_number(e, "eps_before")) << " | "
+       << format_fixed(data_number(e, "beta_before")) << " | " << format_fixed(data_number(e, "eps_after")) << " | "
+       << format_fixed(data_number(e, "beta_after")) << " | " << format_cell(data_number(e, "iterations")) << " | "
        << (conv ? "yes" : "no") << " | ";
     if (rows < std::size(kTable1)) {
       const auto& p = kTable1[rows];
-      md << fixed(p.t) << " | " << fixed(p.eps_before) << " | " << fixed(p.beta_before) << " | " << fixed(p.eps_after)
-         << " | " << fixed(p.beta_after) << " |\n";
+      md << format_fixed(p.t) << " | " << format_fixed(p.eps_before) << " | " << format_fixed(p.beta_before) << " | "
+         << format_fixed(p.eps_after) << " | " << format_fixed(p.beta_after) << " |\n";
     } else {
       md << " | | | | |\n";
     }
@@ -84,11 +84,12 @@ void table1(Report& rep, const Run& t1, double default_r) {
   }
   for (; rows < std::size(kTable1); ++rows) {
     const auto& p = kTable1[rows];
-    md << "| " << rows + 1 << " | | | | | | | | " << fixed(p.t) << " | " << fixed(p.eps_before) << " | "
-       << fixed(p.beta_before) << " | " << fixed(p.eps_after) << " | " << fixed(p.beta_after) << " |\n";
+    md << "| " << rows + 1 << " | | | | | | | | " << format_fixed(p.t) << " | " << format_fixed(p.eps_before) << " | "
+       << format_fixed(p.beta_before) << " | " << format_fixed(p.eps_after) << " | " << format_fixed(p.beta_after)
+       << " |\n";
   }
   md << "\n" << total << " modifications in all, " << unconverged << " of which did not reach the band";
-  if (std::isfinite(first_unconverged)) md << " (the first at t = " << fixed(first_unconverged) << " s)";
+  if (std::isfinite(first_unconverged)) md << " (the first at t = " << format_fixed(first_unconverged) << " s)";
   md << "; run status " << cell_text(t1.status) << ". The paper has six, all reaching the band.\n\n";
 }
 
@@ -168,19 +169,19 @@ void table2(Report& rep, const Sweep& t2, const SweepLine& line) {
   for (const auto& [v, r] : line.points) rs.insert(v);
   for (const auto& p : kTable2) rs.insert(p.r);
   for (double rv : rs) {
-    md << "| " << fmt(rv) << " | ";
+    md << "| " << format_cell(rv) << " | ";
     const auto it = std::find_if(line.points.begin(), line.points.end(),
                                  [&](const auto& p) { return std::abs(p.first - rv) < 1e-12; });
     const auto m = it != line.points.end() ? first_modification(*it->second) : std::nullopt;
     if (m)
-      md << fmt(m->iterations) << " | " << fixed(m->beta_after) << " | " << (m->converged ? "yes" : "no") << " | "
-         << fixed(m->t) << " | ";
+      md << format_cell(m->iterations) << " | " << format_fixed(m->beta_after) << " | " << (m->converged ? "yes" : "no")
+         << " | " << format_fixed(m->t) << " | ";
     else
       md << "- | - | - | - | ";
     const auto* p = std::find_if(std::begin(kTable2), std::end(kTable2),
                                  [&](const paper::Start& q) { return std::abs(q.r - rv) < 1e-12; });
     if (p != std::end(kTable2))
-      md << p->steps << " | " << fixed(p->beta, 4) << " |\n";
+      md << p->steps << " | " << format_fixed(p->beta, 4) << " |\n";
     else
       md << "- | - |\n";
   }

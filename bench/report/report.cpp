@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cstdio>
 
 #include "bench/record/atomic_file.hpp"
 #include "bench/report/sections.hpp"
@@ -95,21 +93,6 @@ ProblemList problems_of(const std::vector<Run>& runs) {
   for (auto& [key, name] : p.names)  // one name, several contents: tell them apart by hash
     if (name_count[name] > 1 && key != name) name += " (" + key.substr(0, 8) + ")";
   return p;
-}
-
-std::string fmt(double v, int digits) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
 }
 
 std::string cell_text(std::string s, std::size_t max) {

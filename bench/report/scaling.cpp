@@ -79,20 +79,21 @@ void section_scaling(Report& rep, const std::vector<Run>& runs) {
     const PowerLaw law = fit_power_law(n, t);
     std::vector<double> fit;
     for (double v : n) fit.push_back(law.c * std::pow(v, law.exponent));
-    md << "| " << cell_text(label) << " | " << n.size() << " | " << fixed(law.exponent, 2) << " | " << fmt(t.front(), 3)
-       << " | " << fmt(t.back(), 3) << " | " << not_ok[label] << " |\n";
+    md << "| " << cell_text(label) << " | " << n.size() << " | " << format_fixed(law.exponent, 2) << " | "
+       << format_cell(t.front(), 3) << " | " << format_cell(t.back(), 3) << " | " << not_ok[label] << " |\n";
     const std::string file = f.name + "-" + std::to_string(p.lines.size()) + ".dat";
     gnuplot::write_data(rep.data(file), {"n", "median_us", "fitted_us"}, {n, t, fit});
-    p.lines.push_back(
-        {file, "1:2", "", label + " (p = " + fixed(law.exponent, 2) + ")", rep.styles.of(label, "points") + " ps 1"});
+    p.lines.push_back({file, "1:2", "", label + " (p = " + format_fixed(law.exponent, 2) + ")",
+                       rep.styles.of(label, "points") + " ps 1"});
     p.lines.push_back({file, "1:3", "", "", "lines lw 1 lc rgb '" + rep.styles.colour_of(label) + "' dt 2"});
     all_dofs.insert(n.begin(), n.end());
   }
   md << "\n";
   std::string tics = "set xtics (";
-  for (double d : all_dofs) tics += (tics.back() == '(' ? "" : ", ") + fmt(d);
+  for (double d : all_dofs) tics += (tics.back() == '(' ? "" : ", ") + format_cell(d);
   p.settings.push_back(tics + ")");
-  p.settings.push_back("set xrange [" + fmt(*all_dofs.begin() / 1.2) + ":" + fmt(*all_dofs.rbegin() * 1.2) + "]");
+  p.settings.push_back("set xrange [" + format_cell(*all_dofs.begin() / 1.2) + ":" +
+                       format_cell(*all_dofs.rbegin() * 1.2) + "]");
   f.panels = {p};
   rep.figure(f,
              "The slope of each line is the method's cost exponent in the number of joints (p = 1: linear); "

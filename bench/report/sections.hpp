@@ -16,6 +16,7 @@
 
 #include "bench/record/run_record.hpp"
 #include "bench/report/gnuplot.hpp"
+#include "problems/io/text.hpp"
 
 namespace rrb::report {
 
@@ -55,9 +56,7 @@ struct ProblemList {
 };
 ProblemList problems_of(const std::vector<Run>& runs);
 
-// Formatting for Markdown tables and plot titles.
-std::string fmt(double v, int digits = 4);
-std::string fixed(double v, int digits = 3);
+// Numbers in tables and plot titles: format_cell and format_fixed (problems/io/text.hpp).
 std::string cell_text(std::string s, std::size_t max = 90);  // one table cell: no bar, no newline
 std::string count(std::size_t n, const std::string& noun);   // "1 problem", "3 problems"
 std::string option_text(const nlohmann::json& v);

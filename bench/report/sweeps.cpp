@@ -64,7 +64,7 @@ void sweep_figure(Report& rep, const Sweep& s) {
     rep.md << "No ok run in this sweep: nothing to plot.\n\n";
     return;
   }
-  if (clamped) err.title += " (zeros drawn at " + fmt(kPathErrorFloor) + " m)";
+  if (clamped) err.title += " (zeros drawn at " + format_cell(kPathErrorFloor) + " m)";
   f.panels = {err, beta};
   rep.figure(f, "How tracking (left) and load sharing (right) trade off as " + cell_text(s.option) +
                     " changes; lower is better in both panels.");
@@ -142,9 +142,9 @@ void section_sweeps(Report& rep, const std::vector<Sweep>& sweeps) {
        << "|---:|---|---|---:|---:|---:|\n";
     for (const auto& line : s.lines)
       for (const auto& [v, r] : line.points)
-        md << "| " << fmt(v, 6) << " | " << cell_text(line.fixed.empty() ? "-" : line.fixed) << " | "
-           << cell_text(r->status) << " | " << fmt(r->path_error_max, 3) << " | " << fmt(r->beta_mean) << " | "
-           << fmt(r->peak) << " |\n";
+        md << "| " << format_cell(v, 6) << " | " << cell_text(line.fixed.empty() ? "-" : line.fixed) << " | "
+           << cell_text(r->status) << " | " << format_cell(r->path_error_max, 3) << " | " << format_cell(r->beta_mean)
+           << " | " << format_cell(r->peak) << " |\n";
     md << "\n";
     sweep_figure(rep, s);
   }

@@ -11,6 +11,8 @@ std::string format_number(double v, int significant) {
   return buf;
 }
 
+std::string format_cell(double v, int significant) { return std::isnan(v) ? "-" : format_number(v, significant); }
+
 std::string format_fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "-";
   char buf[64];
