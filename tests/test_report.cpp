@@ -622,7 +622,17 @@ TEST_F(ManyMethods, CoincidingCurvesShareOneEntryAndFamiliesGetPanels) {
     EXPECT_EQ(titles["hs-min-torque"], 1);  // 1e-3 apart: two curves
     EXPECT_EQ(titles["hs-min-torque-range"], 1);
     EXPECT_EQ(curves.size(), std::size(kMethods) - 2);
-    EXPECT_NE(gp.find("set multiplot layout 2,2"), std::string::npos);
+    // One panel a family, stacked, every plot area the same: the same margins in every panel, the
+    // legend in the right one.
+    EXPECT_NE(gp.find("set multiplot layout 4,1"), std::string::npos);
+    const std::regex margins("set lmargin at screen ([0-9.]+)\n  set rmargin at screen ([0-9.]+)\n");
+    std::set<std::string> seen;
+    int panels = 0;
+    for (auto m = std::sregex_iterator(gp.begin(), gp.end(), margins); m != std::sregex_iterator(); ++m, ++panels)
+      seen.insert((*m)[1].str() + " " + (*m)[2].str());
+    EXPECT_EQ(panels, 4);
+    EXPECT_EQ(seen.size(), 1u);
+    EXPECT_NE(gp.find("set key at screen"), std::string::npos);
     for (const char* family : {"paper", "hollerbach-suh", "optimisation", "other"})
       EXPECT_NE(gp.find("set title 'family: " + std::string(family) + "'"), std::string::npos) << family;
   }

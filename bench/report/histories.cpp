@@ -16,6 +16,10 @@ using gnuplot::Line;
 using gnuplot::Panel;
 
 constexpr std::size_t kPanelMethods = 6;  // more curves than this in one overlay: one panel per family
+// An overlay's legend margin: this many pixels a character of its longest entry, plus the line sample
+// and gaps (gnuplot's sans at 10-11 points); its plot areas' left edge and the gap between a plot
+// and its legend (fractions of the width).
+constexpr double kKeyCharPixels = 7.0, kKeySamplePixels = 120.0, kPlotLeft = 0.08, kKeyGap = 0.01;
 
 // Columns of a run's history file (1-based, gnuplot's numbering), for a run with n joints.
 struct HistoryColumns {
@@ -206,17 +210,26 @@ void overlay_figure(Report& rep, const std::string& problem, const std::vector<c
                                           ? " (zeros drawn at " + format_cell(kPathErrorFloor) + " m)"
                                           : "");
   f.title = problem + ": " + what + " by method family";
-  f.cols = panels.size() > 1 ? 2 : 1;
-  f.rows = f.cols == 1 ? 1 : static_cast<int>((panels.size() + 1) / 2);
-  f.width = panels.size() > 1 ? 1600 : 1100;
-  f.height = 600 * f.rows - (f.rows > 1 ? 100 * f.rows : 0);
+  // Panels stacked in one column, each as wide as the figure, with the legend to the right of the
+  // plot in a margin of one width for every panel: the plot areas are the same size and share
+  // their time axis, however long a panel's legend entries are.
+  std::size_t longest = 0;
+  for (const auto& [family, in] : panels)
+    for (std::size_t g : in) longest = std::max(longest, joint_title(titles, groups[g]).size());
+  f.width = 1400;
+  f.rows = static_cast<int>(panels.size());
+  f.height = panels.size() > 1 ? 60 + 400 * f.rows : 600;
+  const double plot_right =
+      1.0 - std::clamp((kKeyCharPixels * static_cast<double>(longest) + kKeySamplePixels) / f.width, 0.12, 0.45);
   for (const auto& [family, in] : panels) {
     Panel p;
     p.title = family.empty() ? problem + ": " + what + " for every method" : "family: " + family;
     p.xlabel = "t (s)";
     p.ylabel = o.ylabel;
     p.logy = o.log ? 10 : 0;
-    p.settings = {"set key outside right top"};
+    p.settings = {"set lmargin at screen " + format_number(kPlotLeft, 3),
+                  "set rmargin at screen " + format_number(plot_right, 3),
+                  "set key at screen " + format_number(plot_right + kKeyGap, 3) + ", graph 1 left top Left reverse"};
     if (!o.log) p.settings.push_back("set yrange [0:*]");
     for (std::size_t g : in) {
       const Run& r = *runs[groups[g].front()];
