@@ -116,7 +116,7 @@ int cmd_run(const RunArgs& a) {
       if (g_interrupted || run.interrupted) break;  // the run in flight was cut short: not a result
       std::cerr << " " << to_string(run.status) << "\n";
       // Written after every run, atomically: an interruption loses at most the run in flight.
-      if (!a.out.empty()) store_series(a.out, run);
+      if (!a.out.empty()) store_detail(a.out, run);
       runs.push_back(std::move(run));
       if (!a.out.empty()) write_results_file(a.out, new_document(runs));
     }
@@ -184,7 +184,7 @@ int cmd_suite(const SuiteArgs& a) {
 // Several results files for one report: joined as by `merge`, with their series; a cell measured
 // twice (a suite with series and one without, say) is shown once, the run with series preferred.
 ResultsDocument results_for_report(const std::vector<std::string>& files) {
-  ResultsDocument doc = merge_results(files, /*with_series=*/true);
+  ResultsDocument doc = merge_results(files, /*with_detail=*/true);
   std::vector<RunRecord> runs;
   std::map<std::string, std::size_t> seen;
   for (RunRecord& r : doc.runs) {
@@ -302,8 +302,8 @@ int rrb::rrbench_main(int argc, char** argv) {
       check_output_folder("-o", merge_out);
       check_not_an_input("-o", merge_out, merge_in);
       const OutputLock lock("-o", merge_out);
-      ResultsDocument doc = merge_results(merge_in, /*with_series=*/true);
-      for (RunRecord& r : doc.runs) store_series(merge_out, r);
+      ResultsDocument doc = merge_results(merge_in, /*with_detail=*/true);
+      for (RunRecord& r : doc.runs) store_detail(merge_out, r);
       write_results_file(merge_out, doc);
       std::cerr << "merged " << doc.runs.size() << " runs from " << merge_in.size() << " files into " << merge_out
                 << " (" << doc.duplicates_dropped << " duplicate cells dropped)\n";

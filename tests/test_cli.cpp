@@ -57,7 +57,7 @@ TEST_F(Cli, RunWritesTheResultsSchema) {
   ASSERT_EQ(o.status, 0) << o.text;
   EXPECT_NE(o.text.find("| paper-3r | hs-pinv | ok |"), std::string::npos) << o.text;
   const auto j = nlohmann::json::parse(slurp(out));
-  EXPECT_EQ(j["schema_version"], 2);
+  EXPECT_EQ(j["schema_version"], 3);
   for (const char* k : {"git_commit", "date", "compiler", "cxx_flags", "build_type", "cpu_model", "libraries"})
     EXPECT_TRUE(j["provenance"].contains(k)) << k;
   for (const char* k : {"eigen", "ipopt", "nlopt"}) EXPECT_TRUE(j["provenance"]["libraries"].contains(k)) << k;
@@ -179,10 +179,17 @@ TEST_F(Cli, SameRunTwiceGivesIdenticalResultsButTimings) {
   const auto jb = without_timings(nlohmann::json::parse(slurp(b)));
   EXPECT_EQ(ja.dump(), jb.dump());
   EXPECT_EQ(ja["runs"].size(), 6u);
-  for (const auto& r : ja["runs"]) {  // and the series beside them
+  int with_events = 0;
+  for (const auto& r : ja["runs"]) {  // and the series and events beside them
     const std::string id = r["series_id"].get<std::string>() + ".json";
     EXPECT_EQ(slurp(dir_ / "a.series" / id), slurp(dir_ / "b.series" / id)) << id;
+    if (!r.contains("events_id")) continue;
+    ++with_events;
+    const std::string eid = r["events_id"].get<std::string>() + ".json";
+    EXPECT_TRUE(fs::is_regular_file(dir_ / "a.events" / eid)) << eid;
+    EXPECT_EQ(slurp(dir_ / "a.events" / eid), slurp(dir_ / "b.events" / eid)) << eid;
   }
+  EXPECT_GE(with_events, 2);  // TMA's, on both problems
 }
 
 TEST_F(Cli, InterruptKeepsEveryFinishedRun) {

@@ -364,8 +364,7 @@ TEST(InfGlobalAnalytic, TwoLinkArmOnACircleAtConstantRate) {
   // so every exact local method gives the same trajectory).
   const nlohmann::json res =
       run_to_json(execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "20"}}},
-                              RolloutOptions{.record_series = true}),
-                  /*inline_series=*/true);
+                              RolloutOptions{.record_series = true}));  // the series inline
   ASSERT_EQ(res.at("status"), "ok") << res.at("message");
   std::cout << std::setprecision(12) << "2R circle: peak " << peak_of(res) << ", analytic " << expected << "\n"
             << std::setprecision(6);
@@ -429,8 +428,7 @@ TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
   // under gravity and diverges, whiplash, so the method falls back to hs-pinv, which holds still.)
   const nlohmann::json r =
       run_to_json(execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "40"}}},
-                              RolloutOptions{.record_series = true}),
-                  /*inline_series=*/true);
+                              RolloutOptions{.record_series = true}));  // the series inline
   ASSERT_EQ(r.at("status"), "ok") << r.at("message");
   if (r.at("counters").at("init") != "hs-min-torque-range") {
     ASSERT_EQ(r.at("events").size(), 1u);

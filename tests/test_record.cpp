@@ -1,6 +1,6 @@
 // The results format (bench/record/): every field of a RunRecord survives writing and reading back,
-// series go beside the results file and come back, schema version 1 files still read, and what the
-// reader refuses it refuses naming the file and the field.
+// series and events go beside the results file and come back, schema version 1 and 2 files still
+// read, and what the reader refuses it refuses naming the file and the field.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -98,6 +98,7 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
     EXPECT_EQ(a.events[i].type, b.events[i].type);
     EXPECT_EQ(a.events[i].data, b.events[i].data);
   }
+  EXPECT_EQ(a.events_id, b.events_id);
   EXPECT_EQ(a.start_optimisation, b.start_optimisation);
   ASSERT_EQ(a.cell.has_value(), b.cell.has_value());
   if (a.cell) {
@@ -148,7 +149,16 @@ TEST(RecordJson, EveryFieldRoundTrips) {
   // Inline series (between processes) round-trip too, bit for bit (doubles are written exactly).
   RunRecord s = r;
   s.series = small_series(3, 5);
-  expect_same(s, run_from_json(JsonField(run_to_json(s, true), "mem")));
+  expect_same(s, run_from_json(JsonField(run_to_json(s), "mem")));
+  // Detail stored beside a results file: the ids, and no events in the run.
+  RunRecord b = r;
+  b.events.clear();
+  b.events_id = std::string(64, 'e');
+  b.series_id = std::string(64, 'f');
+  const nlohmann::json bj = run_to_json(b);
+  EXPECT_FALSE(bj.contains("events"));
+  EXPECT_FALSE(bj.contains("series"));
+  expect_same(b, run_from_json(JsonField(bj, "mem")));
   // A run that measured nothing has no summary, and reads back as such.
   RunRecord c = r;
   c.measured = false;
@@ -159,41 +169,58 @@ TEST(RecordJson, EveryFieldRoundTrips) {
   expect_same(c, run_from_json(JsonField(cj, "mem")));
 }
 
-TEST_F(Record, ARealRunRoundTripsThroughAFileWithItsSeriesBeside) {
+TEST_F(Record, ARealRunRoundTripsThroughAFileWithItsDetailBeside) {
   const Problem p = load_catalogue_problem("paper-3r");
   RolloutOptions o;
   o.record_series = true;
   RunRecord r = execute_run(p, MethodSpec{"tma", "tma", {}}, o);
   ASSERT_FALSE(r.series.empty());
+  ASSERT_GT(r.events.size(), 100u);  // TMA's plans and modifications, with torque vectors
   const RunRecord before = r;
   const std::string file = (dir_ / "r.json").string();
-  store_series(file, r);
+  store_detail(file, r);
   EXPECT_TRUE(r.series.empty());
+  EXPECT_TRUE(r.events.empty());
   EXPECT_TRUE(is_sha256_hex(r.series_id));
+  EXPECT_EQ(r.events_id, r.series_id);
+  EXPECT_TRUE(fs::is_regular_file(fs::path(events_folder(file)) / (r.events_id + ".json")));
   write_results_file(file, new_document({r}));
+  {
+    std::ifstream in(file);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_FALSE(j["runs"][0].contains("events")) << "events go beside the results file, not into it";
+    EXPECT_LT(fs::file_size(file), 8u * 1024u);  // the summary alone
+  }
   const ResultsDocument summaries = read_results_file(file);
   ASSERT_EQ(summaries.runs.size(), 1u);
   EXPECT_TRUE(summaries.runs[0].series.empty());
-  const ResultsDocument full = read_results_file(file, /*with_series=*/true);
+  EXPECT_TRUE(summaries.runs[0].events.empty());
+  EXPECT_EQ(summaries.runs[0].events_id, r.events_id);
+  const ResultsDocument full = read_results_file(file, /*with_detail=*/true);
   RunRecord expected = before;
   expected.series_id = r.series_id;
+  expected.events_id = r.events_id;
   expected.step_time_us.clear();
   expect_same(expected, full.runs[0]);
-  // Copied to another results file's folder for a merge, it reads back the same there.
+  // Copied to another results file's folders for a merge, it reads back the same there.
   const std::string other = (dir_ / "m.json").string();
-  copy_series(file, other, summaries.runs[0]);
+  copy_detail(file, other, summaries.runs[0]);
   write_results_file(other, new_document({summaries.runs[0]}));
   expect_same(expected, read_results_file(other, true).runs[0]);
-  // A missing series file leaves the run without series, not an error.
+  // A missing detail file leaves the run without series or events (and with their ids), not an error.
   fs::remove_all(series_folder(file));
-  EXPECT_TRUE(read_results_file(file, true).runs[0].series.empty());
+  fs::remove_all(events_folder(file));
+  const RunRecord bare = read_results_file(file, true).runs[0];
+  EXPECT_TRUE(bare.series.empty());
+  EXPECT_TRUE(bare.events.empty());
+  EXPECT_EQ(bare.events_id, r.events_id);
 }
 
 TEST_F(Record, SchemaVersionOneStillReads) {
   // Version 1: "solver" for the method, series inline.
   RunRecord r = full_record();
   r.series = small_series(3, 4);
-  nlohmann::json run = run_to_json(r, true);
+  nlohmann::json run = run_to_json(r);
   run["solver"] = run["method"];
   run.erase("method");
   const nlohmann::json doc = {{"schema_version", 1}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
@@ -203,7 +230,7 @@ TEST_F(Record, SchemaVersionOneStillReads) {
   EXPECT_EQ(d.schema_version, 1);
   ASSERT_EQ(d.runs.size(), 1u);
   expect_same(r, d.runs[0]);
-  // Written again, it is version 2.
+  // Written again, it is the current version.
   write_results_file(file, d);
   std::ifstream in(file);
   const auto back = nlohmann::json::parse(in);
@@ -212,11 +239,45 @@ TEST_F(Record, SchemaVersionOneStillReads) {
   EXPECT_FALSE(back["runs"][0].contains("solver"));
 }
 
+TEST_F(Record, SchemaVersionTwoStillReads) {
+  // Version 2: events inline, series beside the file.
+  RunRecord r = full_record();
+  r.series = small_series(3, 4);
+  const std::string file = (dir_ / "v2.json").string();
+  RunRecord stored = r;
+  const std::vector<Event> events = r.events;
+  stored.events.clear();
+  store_detail(file, stored);  // the series only
+  ASSERT_FALSE(stored.series_id.empty());
+  ASSERT_TRUE(stored.events_id.empty());
+  nlohmann::json run = run_to_json(stored);
+  run["events"] = events_to_json(events);
+  const nlohmann::json doc = {{"schema_version", 2}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
+  std::ofstream(file) << doc.dump();
+  ResultsDocument d = read_results_file(file, /*with_detail=*/true);
+  EXPECT_EQ(d.schema_version, 2);
+  ASSERT_EQ(d.runs.size(), 1u);
+  RunRecord expected = r;
+  expected.series_id = stored.series_id;
+  expect_same(expected, d.runs[0]);
+  // Merged into a file of the current version, its events go beside that file.
+  const std::string merged = (dir_ / "v3.json").string();
+  for (RunRecord& m : d.runs) store_detail(merged, m);
+  write_results_file(merged, d);
+  std::ifstream in(merged);
+  const auto back = nlohmann::json::parse(in);
+  EXPECT_EQ(back["schema_version"], kSchemaVersion);
+  EXPECT_FALSE(back["runs"][0].contains("events"));
+  expected.events_id = stored.series_id;  // the same id names both
+  expect_same(expected, read_results_file(merged, true).runs[0]);
+}
+
 TEST(RecordJson, RefusalsNameTheField) {
   const nlohmann::json good = run_to_json(full_record());
   const std::vector<std::pair<std::string, nlohmann::json>> bad = {
-      {"/method", nullptr},   {"/status", "finished"}, {"/cell/key", "0123"}, {"/series_id", "../../etc/passwd"},
-      {"/summary/steps", -1}, {"/options", "r=0.3"},   {"/kind", "remote"},
+      {"/method", nullptr},   {"/status", "finished"}, {"/cell/key", "0123"},  {"/series_id", "../../etc/passwd"},
+      {"/events_id", "../x"}, {"/events", "plan"},     {"/summary/steps", -1}, {"/options", "r=0.3"},
+      {"/kind", "remote"},
   };
   for (const auto& [pointer, value] : bad) {
     nlohmann::json j = good;

@@ -248,6 +248,29 @@ TEST_F(RealRuns, PaperTablesBesideThePapersValues) {
   EXPECT_EQ(t2.at("0.4")[1], "-");  // the crashed run has no events
 }
 
+// TMA's events go beside the results file (F.events/): read back from there they make the paper's
+// tables; when that folder is missing the report says so instead of showing a table of nothing.
+TEST(Report, PaperTablesReadTheEventsBesideTheResultsFile) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  const fs::path dir = fresh_dir("events-beside");
+  const std::string file = (dir / "r.json").string();
+  RunRecord tma = run_spec(p, "tma", RolloutOptions{});
+  ASSERT_FALSE(tma.events.empty());
+  store_detail(file, tma);
+  write_results_file(file, new_document({tma}));
+  write_report(read_results_file(file, /*with_detail=*/true), "r.json", (dir / "with").string());
+  const std::string with = read(dir / "with" / "index.md");
+  EXPECT_NE(with.find("### Table 1"), std::string::npos);
+  EXPECT_NE(with.find("0.449"), std::string::npos);
+  EXPECT_EQ(with.find("were not found"), std::string::npos);
+  fs::remove_all(events_folder(file));
+  write_report(read_results_file(file, true), "r.json", (dir / "without").string());
+  const std::string without = read(dir / "without" / "index.md");
+  EXPECT_EQ(without.find("### Table 1"), std::string::npos);
+  EXPECT_NE(without.find("1 TMA run on paper-3r left out: their events"), std::string::npos) << without;
+  remove_unless_kept(dir);
+}
+
 // ---------------------------------------------------------------------------------------------
 // A synthetic set without series: three methods on three problems of 3, 4 and 8 joints.
 

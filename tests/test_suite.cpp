@@ -78,9 +78,9 @@ class SuiteTest : public ::testing::Test {
   fs::path dir_;
 };
 
-// Fields of a run that do not depend on timing, the date or the process.
+// Fields of a run that do not depend on timing, the date, the process or where its events are kept.
 nlohmann::json measured(nlohmann::json r) {
-  for (const char* k : {"provenance", "wall_s", "jobs", "timing_comparable"}) r.erase(k);
+  for (const char* k : {"provenance", "wall_s", "jobs", "timing_comparable", "events_id"}) r.erase(k);
   if (r.contains("summary"))
     for (const char* k :
          {"time_per_step_us", "runner_overhead_per_step_us", "setup_s", "time_total_s", "time_per_path_s"})
@@ -306,7 +306,8 @@ TEST_F(SuiteTest, ShardsMergeIntoTheWholeSuite) {
   whole.log = &log;
   const auto all = document_to_json(run_suite(s, whole).document)["runs"];
   files.push_back(files[0]);  // a shard given twice: its cells are kept once
-  const nlohmann::json merged = document_to_json(merge_results(files));
+  // With the events beside each shard's file read back, to compare them too.
+  const nlohmann::json merged = document_to_json(merge_results(files, /*with_detail=*/true));
   ASSERT_EQ(merged["runs"].size(), all.size());
   EXPECT_EQ(merged["duplicates_dropped"], 2);
   for (std::size_t i = 0; i < all.size(); ++i) {

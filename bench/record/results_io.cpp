@@ -119,8 +119,33 @@ std::string identity_hash(const RunRecord& r) {
                         .dump());
 }
 
+// The folder beside a results file: F.SUFFIX for F.json (for a file F without that extension, F.SUFFIX too).
+std::string folder_beside(const std::string& results_file, const char* suffix) {
+  const fs::path p(results_file);
+  const std::string stem = p.extension() == ".json" ? p.stem().string() : p.filename().string();
+  return (p.parent_path() / (stem + suffix)).string();
+}
+
 fs::path series_path(const std::string& results_file, const std::string& id) {
   return fs::path(series_folder(results_file)) / (id + ".json");
+}
+
+fs::path events_path(const std::string& results_file, const std::string& id) {
+  return fs::path(events_folder(results_file)) / (id + ".json");
+}
+
+// The JSON of a detail file, or null when there is none (an id whose file is missing).
+json read_detail_file(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return nullptr;
+  return read_json_file(p.string());
+}
+
+void write_detail_file(const fs::path& p, const json& j) {
+  std::error_code ec;
+  fs::create_directories(p.parent_path(), ec);
+  if (ec) throw std::runtime_error(p.parent_path().string() + ": cannot create the folder: " + ec.message());
+  write_file_atomically(p.string(), j.dump() + "\n");
 }
 
 }  // namespace
@@ -180,7 +205,27 @@ Series series_from_json(const JsonField& f, int dof) {
   return s;
 }
 
-json run_to_json(const RunRecord& r, bool inline_series) {
+json events_to_json(const EventLog& events) {
+  json a = json::array();
+  for (const Event& e : events) a.push_back({{"t", e.t}, {"type", e.type}, {"data", e.data}});
+  return a;
+}
+
+EventLog events_from_json(const JsonField& f) {
+  if (!f.json().is_array()) f.fail("an array of events");
+  EventLog events;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const JsonField e = f.at(i);
+    Event ev;
+    ev.t = e.at("t").number();
+    ev.type = e.at("type").string();
+    if (auto d = e.find("data")) ev.data = d->json();
+    events.push_back(std::move(ev));
+  }
+  return events;
+}
+
+json run_to_json(const RunRecord& r) {
   json j = {{"problem", r.problem},
             {"problem_sha256", r.problem_sha256},
             {"dof", r.dof},
@@ -193,8 +238,7 @@ json run_to_json(const RunRecord& r, bool inline_series) {
             {"message", r.message}};
   if (r.measured) j["summary"] = summary_to_json(r.summary);
   j["counters"] = r.counters;
-  j["events"] = json::array();
-  for (const Event& e : r.events) j["events"].push_back({{"t", e.t}, {"type", e.type}, {"data", e.data}});
+  if (!r.events.empty() || r.events_id.empty()) j["events"] = events_to_json(r.events);  // absent: beside the file
   if (!r.start_optimisation.is_null()) j["start_optimisation"] = r.start_optimisation;
   if (r.cell)
     j["cell"] = {{"key", r.cell->key},
@@ -209,8 +253,9 @@ json run_to_json(const RunRecord& r, bool inline_series) {
     j["jobs"] = r.jobs;
     j["timing_comparable"] = r.timing_comparable;
   }
+  if (!r.events_id.empty()) j["events_id"] = r.events_id;
   if (!r.series_id.empty()) j["series_id"] = r.series_id;
-  if (inline_series && !r.series.empty()) j["series"] = series_to_json(r.series);
+  if (!r.series.empty()) j["series"] = series_to_json(r.series);
   return j;
 }
 
@@ -246,17 +291,7 @@ RunRecord run_from_json(const JsonField& f, int schema_version) {
     if (!v->json().is_object()) v->fail("an object of counters");
     r.counters = v->json();
   }
-  if (auto v = f.find("events")) {
-    if (!v->json().is_array()) v->fail("an array of events");
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const JsonField e = v->at(i);
-      Event ev;
-      ev.t = e.at("t").number();
-      ev.type = e.at("type").string();
-      if (auto d = e.find("data")) ev.data = d->json();
-      r.events.push_back(std::move(ev));
-    }
-  }
+  if (auto v = f.find("events")) r.events = events_from_json(*v);
   if (auto v = f.find("start_optimisation")) {
     if (!v->json().is_object()) v->fail("an object");
     r.start_optimisation = v->json();
@@ -279,6 +314,7 @@ RunRecord run_from_json(const JsonField& f, int schema_version) {
   if (auto v = f.find("wall_s")) r.wall_s = v->non_negative();
   if (auto v = f.find("jobs")) r.jobs = v->integer(1, 100000);
   if (auto v = f.find("timing_comparable")) r.timing_comparable = v->boolean();
+  if (auto v = f.find("events_id")) r.events_id = key_of(*v);
   if (auto v = f.find("series_id")) r.series_id = key_of(*v);
   if (auto v = f.find("series")) r.series = series_from_json(*v, r.dof);
   return r;
@@ -326,17 +362,20 @@ ResultsDocument document_from_json(const json& doc, const std::string& file) {
   return d;
 }
 
-ResultsDocument read_results_file(const std::string& file, bool with_series) {
+ResultsDocument read_results_file(const std::string& file, bool with_detail) {
   ResultsDocument d = document_from_json(read_json_file(file), file);
-  if (with_series)
+  if (with_detail)
     for (RunRecord& r : d.runs) {
-      if (r.series_id.empty() || !r.series.empty()) continue;
-      const fs::path p = series_path(file, r.series_id);
-      std::error_code ec;
-      if (!fs::is_regular_file(p, ec)) continue;
-      const std::string sfile = p.string();
-      const json s = read_json_file(sfile);
-      r.series = series_from_json(JsonField(s, sfile), r.dof);
+      if (!r.series_id.empty() && r.series.empty()) {
+        const fs::path p = series_path(file, r.series_id);
+        const json s = read_detail_file(p);
+        if (!s.is_null()) r.series = series_from_json(JsonField(s, p.string()), r.dof);
+      }
+      if (!r.events_id.empty() && r.events.empty()) {
+        const fs::path p = events_path(file, r.events_id);
+        const json e = read_detail_file(p);
+        if (!e.is_null()) r.events = events_from_json(JsonField(e, p.string()));
+      }
     }
   return d;
 }
@@ -345,34 +384,41 @@ void write_results_file(const std::string& file, const ResultsDocument& doc) {
   write_file_atomically(file, document_to_json(doc).dump(1) + "\n");
 }
 
-std::string series_folder(const std::string& results_file) {
-  fs::path p(results_file);
-  const std::string stem = p.extension() == ".json" ? p.stem().string() : p.filename().string();
-  return (p.parent_path() / (stem + ".series")).string();
-}
+std::string series_folder(const std::string& results_file) { return folder_beside(results_file, ".series"); }
+std::string events_folder(const std::string& results_file) { return folder_beside(results_file, ".events"); }
 
-void store_series(const std::string& results_file, RunRecord& r) {
-  if (r.series.empty()) return;
+void store_detail(const std::string& results_file, RunRecord& r) {
+  if (r.series.empty() && r.events.empty()) return;
   const std::string id = r.cell ? r.cell->key : identity_hash(r);
-  const fs::path folder = series_folder(results_file);
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec) throw std::runtime_error(folder.string() + ": cannot create the series folder: " + ec.message());
-  write_file_atomically(series_path(results_file, id).string(), series_to_json(r.series).dump() + "\n");
-  r.series_id = id;
-  r.series = Series{};
+  if (!r.series.empty()) {
+    write_detail_file(series_path(results_file, id), series_to_json(r.series));
+    r.series_id = id;
+    r.series = Series{};
+  }
+  if (!r.events.empty()) {
+    write_detail_file(events_path(results_file, id), events_to_json(r.events));
+    r.events_id = id;
+    r.events.clear();
+  }
 }
 
-void copy_series(const std::string& from_results_file, const std::string& to_results_file, const RunRecord& r) {
-  if (r.series_id.empty()) return;
-  const fs::path from = series_path(from_results_file, r.series_id);
-  std::error_code ec;
-  if (!fs::is_regular_file(from, ec)) return;  // not there: the merged run names a series nobody has
-  const std::string sfile = from.string();
-  const json s = read_json_file(sfile);
-  const Series checked = series_from_json(JsonField(s, sfile), r.dof);
-  fs::create_directories(series_folder(to_results_file), ec);
-  write_file_atomically(series_path(to_results_file, r.series_id).string(), series_to_json(checked).dump() + "\n");
+void copy_detail(const std::string& from_results_file, const std::string& to_results_file, const RunRecord& r) {
+  // Each file is read and validated before it is written again; one that is not there is not
+  // copied (the merged run names detail nobody has).
+  if (!r.series_id.empty()) {
+    const fs::path from = series_path(from_results_file, r.series_id);
+    const json s = read_detail_file(from);
+    if (!s.is_null())
+      write_detail_file(series_path(to_results_file, r.series_id),
+                        series_to_json(series_from_json(JsonField(s, from.string()), r.dof)));
+  }
+  if (!r.events_id.empty()) {
+    const fs::path from = events_path(from_results_file, r.events_id);
+    const json e = read_detail_file(from);
+    if (!e.is_null())
+      write_detail_file(events_path(to_results_file, r.events_id),
+                        events_to_json(events_from_json(JsonField(e, from.string()))));
+  }
 }
 
 }  // namespace rrb

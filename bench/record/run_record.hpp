@@ -70,7 +70,8 @@ struct RunRecord {
   bool measured = true;  // false: the run produced no measurement (a crashed or killed cell); summary is empty
   RunSummary summary;
   nlohmann::json counters = nlohmann::json::object();
-  EventLog events;
+  EventLog events;                    // empty when there were none (or they are stored and not loaded)
+  std::string events_id;              // set when the events are stored beside the results file
   Series series;                      // empty unless recorded (or not loaded)
   std::string series_id;              // set when the series is stored beside the results file
   nlohmann::json start_optimisation;  // null unless --optimise-start

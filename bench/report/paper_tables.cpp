@@ -46,8 +46,10 @@ std::optional<StartModification> first_modification(const Run& r) {
   return std::nullopt;
 }
 
+// A run of TMA on the paper's problem whose events are at hand (they are beside the results file).
 bool is_paper_tma(const Run& r) {
-  return r.problem() == kPaperProblem && r.method() == kMethod && !r.optimised_start && r.record->measured;
+  return r.problem() == kPaperProblem && r.method() == kMethod && !r.optimised_start && r.record->measured &&
+         r.has_events;
 }
 
 void table1(Report& rep, const Run& t1, double default_r) {
@@ -218,8 +220,15 @@ void section_paper_tables(Report& rep, const std::vector<Run>& runs, const std::
           t2_line = &line;
         }
       }
-  if (!t1 && !t2) return;
+  const auto without_events = std::count_if(runs.begin(), runs.end(), [](const Run& r) {
+    return r.problem() == kPaperProblem && r.method() == kMethod && !r.has_events;
+  });
+  if (!t1 && !t2 && !without_events) return;
   rep.md << "## The paper's tables (Sadigh and Tahmasian)\n\n";
+  if (without_events)
+    rep.md << count(static_cast<std::size_t>(without_events), "TMA run") << " on " << kPaperProblem
+           << " left out: their events (the modifications the tables are made of) are stored beside the results "
+              "file, in the folder F.events/ for F.json, and were not found there.\n\n";
   if (t1) table1(rep, *t1, default_r);
   if (t2) table2(rep, *t2, *t2_line);
 }

@@ -69,6 +69,7 @@ std::vector<Run> derive_runs(const ResultsDocument& doc) {
              it != rec.options.end() && it->is_number() && it->get<double>() > 0)
       r.time_limit_s = it->get<double>();
     r.has_series = consistent(rec.series, r.joints);
+    r.has_events = rec.events_id.empty() || !rec.events.empty();
     r.dof = rec.dof ? rec.dof : r.joints;
     // The stem is made here from sanitised text (and a counter), never a name taken as it is.
     const std::string base = slug(rec.problem) + "-" + slug(rec.label);

@@ -38,6 +38,7 @@ struct Run {
   double eps_mean = kNaN, beta_mean = kNaN, peak = kNaN, path_error_max = kNaN, time_us = kNaN, steps = kNaN;
   double time_limit_s = kNaN;  // the cell's (or run's) wall-clock limit, when recorded
   bool has_series = false;     // the series is there and consistent (one entry a node everywhere)
+  bool has_events = true;      // false: the events are stored beside the results file and were not found
   int joints = 0;              // rows of the series' matrices
   int dof = 0;                 // the problem's joints (the record's, else the series')
 

@@ -107,7 +107,7 @@ RunRecord failed_run(const Suite& suite, const SuiteCell& c, Status status, cons
     set_identity(run, cell_record(suite, c));
     run.provenance = provenance();
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << run_to_json(run, /*inline_series=*/true).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    out << run_to_json(run).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     out.flush();
     rc = out ? 0 : 3;
   } catch (const std::exception& e) {
@@ -302,9 +302,10 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
     if (!o.progress_bar || status != "ok")
       log << "[" << finished << "/" << total << "] " << cell_name(suite, *r.cell) << ": " << status
           << (status == "ok" ? "" : " (" + run.message + ")") << ", " << format_number(run.wall_s) << " s\n";
-    // The series go beside the results file at once (without --out there is nowhere to keep them).
+    // The series and events go beside the results file at once (without --out there is nowhere to
+    // keep the series).
     if (!o.out.empty())
-      store_series(o.out, run);
+      store_detail(o.out, run);
     else
       run.series = Series{};
     fresh[r.cell->key] = std::move(run);
@@ -388,7 +389,7 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
   return outcome;
 }
 
-ResultsDocument merge_results(const std::vector<std::string>& files, bool with_series) {
+ResultsDocument merge_results(const std::vector<std::string>& files, bool with_detail) {
   if (files.empty()) throw InputError("command line", "merge", "at least one results file", "none");
   std::vector<RunRecord> runs;
   nlohmann::json sources = nlohmann::json::array();
@@ -397,7 +398,7 @@ ResultsDocument merge_results(const std::vector<std::string>& files, bool with_s
   std::string version_file;
   std::size_t duplicates = 0;
   for (const std::string& file : files) {
-    ResultsDocument doc = read_results_file(file, with_series);
+    ResultsDocument doc = read_results_file(file, with_detail);
     for (std::size_t i = 0; i < doc.runs.size(); ++i) {
       RunRecord& r = doc.runs[i];
       // A run of `rrbench run` may have no program_version of its own: the file's provenance gives it.

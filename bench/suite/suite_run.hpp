@@ -45,7 +45,7 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& options);
 
 // Joins results files (shards of one suite, or several suites) into one document: every run keeps
 // its own provenance; a cell present twice is kept once (the first); files of different program
-// versions are refused (InputError naming the file and run). with_series loads each run's series.
-ResultsDocument merge_results(const std::vector<std::string>& files, bool with_series = false);
+// versions are refused (InputError naming the file and run). with_detail loads each run's series and events.
+ResultsDocument merge_results(const std::vector<std::string>& files, bool with_detail = false);
 
 }  // namespace rrb
