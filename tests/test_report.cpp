@@ -25,6 +25,7 @@
 #include "bench/run/method_spec.hpp"
 #include "bench/run/runner.hpp"
 #include "problems/io/problem_file.hpp"
+#include "problems/io/text.hpp"
 
 namespace rrb {
 namespace {
@@ -245,6 +246,29 @@ TEST_F(RealRuns, PaperTablesBesideThePapersValues) {
   EXPECT_EQ(t2.at("0.15")[1], "-");  // not run here
   EXPECT_NE(t2.at("0.3")[1], "-");
   EXPECT_EQ(t2.at("0.4")[1], "-");  // the crashed run has no events
+}
+
+// TMA's events go beside the results file (F.events/): read back from there they make the paper's
+// tables; when that folder is missing the report says so instead of showing a table of nothing.
+TEST(Report, PaperTablesReadTheEventsBesideTheResultsFile) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  const fs::path dir = fresh_dir("events-beside");
+  const std::string file = (dir / "r.json").string();
+  RunRecord tma = run_spec(p, "tma", RolloutOptions{});
+  ASSERT_FALSE(tma.events.empty());
+  store_detail(file, tma);
+  write_results_file(file, new_document({tma}));
+  write_report(read_results_file(file, /*with_detail=*/true), "r.json", (dir / "with").string());
+  const std::string with = read(dir / "with" / "index.md");
+  EXPECT_NE(with.find("### Table 1"), std::string::npos);
+  EXPECT_NE(with.find("0.449"), std::string::npos);
+  EXPECT_EQ(with.find("were not found"), std::string::npos);
+  fs::remove_all(events_folder(file));
+  write_report(read_results_file(file, true), "r.json", (dir / "without").string());
+  const std::string without = read(dir / "without" / "index.md");
+  EXPECT_EQ(without.find("### Table 1"), std::string::npos);
+  EXPECT_NE(without.find("1 TMA run on paper-3r left out: their events"), std::string::npos) << without;
+  remove_unless_kept(dir);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -621,7 +645,17 @@ TEST_F(ManyMethods, CoincidingCurvesShareOneEntryAndFamiliesGetPanels) {
     EXPECT_EQ(titles["hs-min-torque"], 1);  // 1e-3 apart: two curves
     EXPECT_EQ(titles["hs-min-torque-range"], 1);
     EXPECT_EQ(curves.size(), std::size(kMethods) - 2);
-    EXPECT_NE(gp.find("set multiplot layout 2,2"), std::string::npos);
+    // One panel a family, stacked, every plot area the same: the same margins in every panel, the
+    // legend in the right one.
+    EXPECT_NE(gp.find("set multiplot layout 4,1"), std::string::npos);
+    const std::regex margins("set lmargin at screen ([0-9.]+)\n  set rmargin at screen ([0-9.]+)\n");
+    std::set<std::string> seen;
+    int panels = 0;
+    for (auto m = std::sregex_iterator(gp.begin(), gp.end(), margins); m != std::sregex_iterator(); ++m, ++panels)
+      seen.insert((*m)[1].str() + " " + (*m)[2].str());
+    EXPECT_EQ(panels, 4);
+    EXPECT_EQ(seen.size(), 1u);
+    EXPECT_NE(gp.find("set key at screen"), std::string::npos);
     for (const char* family : {"paper", "hollerbach-suh", "optimisation", "other"})
       EXPECT_NE(gp.find("set title 'family: " + std::string(family) + "'"), std::string::npos) << family;
   }
@@ -771,6 +805,23 @@ TEST(Report, MissingGnuplotIsAClearError) {
   }
   setenv("PATH", saved.c_str(), 1);
   fs::remove_all(dir);
+}
+
+// Numbers in the report's tables and titles come from problems/io/text.hpp, as everywhere else: a
+// missing value (NaN) is a dash in a cell, an infinite one says so, fixed decimals have no
+// non-finite form.
+TEST(Report, NumbersInCellsAndLabels) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(format_cell(0.123456789), "0.1235");
+  EXPECT_EQ(format_cell(1.5e-9, 3), "1.5e-09");
+  EXPECT_EQ(format_cell(nan), "-");
+  EXPECT_EQ(format_cell(inf), "inf");
+  EXPECT_EQ(format_cell(-inf), "-inf");
+  EXPECT_EQ(format_number(nan), "nan");  // a message keeps saying what the value was
+  EXPECT_EQ(format_fixed(0.12345), "0.123");
+  EXPECT_EQ(format_fixed(12.7, 0), "13");
+  EXPECT_EQ(format_fixed(inf), "-");
+  EXPECT_EQ(format_fixed(nan, 4), "-");
 }
 
 // A file that is not a results document stops at the record reader (the report takes a

@@ -16,6 +16,10 @@ using gnuplot::Line;
 using gnuplot::Panel;
 
 constexpr std::size_t kPanelMethods = 6;  // more curves than this in one overlay: one panel per family
+// An overlay's legend margin: this many pixels a character of its longest entry, plus the line sample
+// and gaps (gnuplot's sans at 10-11 points); its plot areas' left edge and the gap between a plot
+// and its legend (fractions of the width).
+constexpr double kKeyCharPixels = 7.0, kKeySamplePixels = 120.0, kPlotLeft = 0.08, kKeyGap = 0.01;
 
 // Columns of a run's history file (1-based, gnuplot's numbering), for a run with n joints.
 struct HistoryColumns {
@@ -120,7 +124,7 @@ void history_figure(Report& rep, const Run& r, std::size_t floored) {
     load.lines.push_back(
         {mods, "1:3", "", "beta after a modification", "points pt 7 ps 0.4 lc rgb '" + colour(2) + "'"});
   err.title = "path error" + std::string(floored ? " (" + count(floored, "node") + " at or below " +
-                                                       fmt(kPathErrorFloor) + " m drawn there)"
+                                                       format_cell(kPathErrorFloor) + " m drawn there)"
                                                  : "");
   err.ylabel = "|f(q) - X_des| (m)";
   err.logy = 10;
@@ -135,7 +139,8 @@ void history_figure(Report& rep, const Run& r, std::size_t floored) {
   rep.figure(f,
              "Torques against their limits (top left), how evenly they are shared (top right: beta = 0 is an even "
              "share), tracking (bottom left) and the motion (bottom right)" +
-                 std::string(floored ? "; path error zeros are drawn at " + fmt(kPathErrorFloor) + " m" : "") + ".");
+                 std::string(floored ? "; path error zeros are drawn at " + format_cell(kPathErrorFloor) + " m" : "") +
+                 ".");
 }
 
 struct Overlay {
@@ -201,21 +206,30 @@ void overlay_figure(Report& rep, const std::string& problem, const std::vector<c
   }
   Figure f;
   f.name = rep.unique("overlay-" + slug(problem) + "-" + o.name);
-  const std::string what =
-      o.title +
-      (o.column == &HistoryColumns::path_error && floored ? " (zeros drawn at " + fmt(kPathErrorFloor) + " m)" : "");
+  const std::string what = o.title + (o.column == &HistoryColumns::path_error && floored
+                                          ? " (zeros drawn at " + format_cell(kPathErrorFloor) + " m)"
+                                          : "");
   f.title = problem + ": " + what + " by method family";
-  f.cols = panels.size() > 1 ? 2 : 1;
-  f.rows = f.cols == 1 ? 1 : static_cast<int>((panels.size() + 1) / 2);
-  f.width = panels.size() > 1 ? 1600 : 1100;
-  f.height = 600 * f.rows - (f.rows > 1 ? 100 * f.rows : 0);
+  // Panels stacked in one column, each as wide as the figure, with the legend to the right of the
+  // plot in a margin of one width for every panel: the plot areas are the same size and share
+  // their time axis, however long a panel's legend entries are.
+  std::size_t longest = 0;
+  for (const auto& [family, in] : panels)
+    for (std::size_t g : in) longest = std::max(longest, joint_title(titles, groups[g]).size());
+  f.width = 1400;
+  f.rows = static_cast<int>(panels.size());
+  f.height = panels.size() > 1 ? 60 + 400 * f.rows : 600;
+  const double plot_right =
+      1.0 - std::clamp((kKeyCharPixels * static_cast<double>(longest) + kKeySamplePixels) / f.width, 0.12, 0.45);
   for (const auto& [family, in] : panels) {
     Panel p;
     p.title = family.empty() ? problem + ": " + what + " for every method" : "family: " + family;
     p.xlabel = "t (s)";
     p.ylabel = o.ylabel;
     p.logy = o.log ? 10 : 0;
-    p.settings = {"set key outside right top"};
+    p.settings = {"set lmargin at screen " + format_number(kPlotLeft, 3),
+                  "set rmargin at screen " + format_number(plot_right, 3),
+                  "set key at screen " + format_number(plot_right + kKeyGap, 3) + ", graph 1 left top Left reverse"};
     if (!o.log) p.settings.push_back("set yrange [0:*]");
     for (std::size_t g : in) {
       const Run& r = *runs[groups[g].front()];
@@ -226,7 +240,7 @@ void overlay_figure(Report& rep, const std::string& problem, const std::vector<c
     }
     f.panels.push_back(std::move(p));
   }
-  rep.figure(f, o.look_at + " Curves equal to within a relative " + fmt(kCoincideRtol) +
+  rep.figure(f, o.look_at + " Curves equal to within a relative " + format_cell(kCoincideRtol) +
                     " are drawn once, named together (a = b).");
 }
 
@@ -271,7 +285,7 @@ void section_histories(Report& rep, const std::vector<Run>& runs) {
   md << "## Histories\n\n"
      << "Runs recorded with series (`--series`), per problem: first the methods against each other, then each run. "
         "Path errors are drawn on logarithmic axes, with exact zeros drawn at "
-     << fmt(kPathErrorFloor) << " m.\n\n";
+     << format_cell(kPathErrorFloor) << " m.\n\n";
   for (const auto& key : problems.keys) {
     std::vector<const Run*> with_series;
     for (const Run& r : runs)

@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cstdio>
 
 #include "bench/record/atomic_file.hpp"
 #include "bench/report/sections.hpp"
@@ -71,6 +69,7 @@ std::vector<Run> derive_runs(const ResultsDocument& doc) {
              it != rec.options.end() && it->is_number() && it->get<double>() > 0)
       r.time_limit_s = it->get<double>();
     r.has_series = consistent(rec.series, r.joints);
+    r.has_events = rec.events_id.empty() || !rec.events.empty();
     r.dof = rec.dof ? rec.dof : r.joints;
     // The stem is made here from sanitised text (and a counter), never a name taken as it is.
     const std::string base = slug(rec.problem) + "-" + slug(rec.label);
@@ -95,21 +94,6 @@ ProblemList problems_of(const std::vector<Run>& runs) {
   for (auto& [key, name] : p.names)  // one name, several contents: tell them apart by hash
     if (name_count[name] > 1 && key != name) name += " (" + key.substr(0, 8) + ")";
   return p;
-}
-
-std::string fmt(double v, int digits) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
 }
 
 std::string cell_text(std::string s, std::size_t max) {

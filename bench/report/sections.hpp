@@ -16,6 +16,7 @@
 
 #include "bench/record/run_record.hpp"
 #include "bench/report/gnuplot.hpp"
+#include "problems/io/text.hpp"
 
 namespace rrb::report {
 
@@ -37,6 +38,7 @@ struct Run {
   double eps_mean = kNaN, beta_mean = kNaN, peak = kNaN, path_error_max = kNaN, time_us = kNaN, steps = kNaN;
   double time_limit_s = kNaN;  // the cell's (or run's) wall-clock limit, when recorded
   bool has_series = false;     // the series is there and consistent (one entry a node everywhere)
+  bool has_events = true;      // false: the events are stored beside the results file and were not found
   int joints = 0;              // rows of the series' matrices
   int dof = 0;                 // the problem's joints (the record's, else the series')
 
@@ -55,9 +57,7 @@ struct ProblemList {
 };
 ProblemList problems_of(const std::vector<Run>& runs);
 
-// Formatting for Markdown tables and plot titles.
-std::string fmt(double v, int digits = 4);
-std::string fixed(double v, int digits = 3);
+// Numbers in tables and plot titles: format_cell and format_fixed (problems/io/text.hpp).
 std::string cell_text(std::string s, std::size_t max = 90);  // one table cell: no bar, no newline
 std::string count(std::size_t n, const std::string& noun);   // "1 problem", "3 problems"
 std::string option_text(const nlohmann::json& v);
