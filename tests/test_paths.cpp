@@ -5,6 +5,9 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "problems/path/path.hpp"
 
@@ -98,6 +101,87 @@ TEST(Paths, CircleAtAConstantRate) {
     EXPECT_NEAR(path.eval(t).xdd.norm(), 0.5 * w * w, 1e-13);  // centripetal only
   }
   EXPECT_LT((path.eval(4.0).x - path.eval(0.0).x).norm(), 1e-14);  // whole revolutions
+}
+
+// Path::distance_range over [a, b] against |X| sampled densely: the range holds every sample, is
+// attained where it says, and no sample is far inside it (the extremes are found, not bounded loosely).
+void expect_distance_range(const Path& path, double a, double b, const std::string& what) {
+  const Path::DistanceRange r = path.distance_range(a, b);
+  constexpr int kSamples = 100000;
+  double lo = INFINITY, hi = 0.0, speed = 0.0;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double t = a + (b - a) * i / kSamples;
+    const PathPoint p = path.eval(t);
+    lo = std::min(lo, p.x.norm());
+    hi = std::max(hi, p.x.norm());
+    speed = std::max(speed, p.xd.norm());
+  }
+  // Between samples |X| moves by at most speed * (b - a) / kSamples / 2 (and speed is sampled too).
+  const double slack = 2.0 * speed * (b - a) / kSamples + 1e-12;
+  EXPECT_LE(r.least, lo + 1e-12) << what;
+  EXPECT_GE(r.greatest, hi - 1e-12) << what;
+  EXPECT_GE(r.least, lo - slack) << what;
+  EXPECT_LE(r.greatest, hi + slack) << what;
+  EXPECT_GE(r.t_least, a) << what;
+  EXPECT_LE(r.t_least, b) << what;
+  EXPECT_GE(r.t_greatest, a) << what;
+  EXPECT_LE(r.t_greatest, b) << what;
+  EXPECT_NEAR(path.eval(r.t_least).x.norm(), r.least, 1e-9) << what;
+  EXPECT_NEAR(path.eval(r.t_greatest).x.norm(), r.greatest, 1e-9) << what;
+}
+
+TEST(Paths, DistanceRangeHoldsEverySampleAndIsAttained) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::string what = "trial " + std::to_string(trial);
+    const double T = 1.0 + 0.5 * (u(rng) + 1.0);
+    const double a = 0.3 * T * (u(rng) + 1.0) / 2.0, b = T - 0.3 * T * (u(rng) + 1.0) / 2.0;
+    // Polynomials of degree 1 to 7 in two pieces that meet (so the extremes are values of eval).
+    std::vector<double> x0, y0, x1, y1;
+    const int degree = 1 + trial % 7;
+    for (int k = 0; k <= degree; ++k)
+      for (auto* c : {&x0, &y0, &x1, &y1}) c->push_back(u(rng) * 3.0);
+    const PiecewisePolynomialPath first({{0.0, 0.5 * T, x0, y0}}), second({{0.5 * T, T, x1, y1}});
+    const Eigen::Vector2d gap = first.eval(0.5 * T).x - second.eval(0.5 * T).x;
+    x1[0] += gap.x();
+    y1[0] += gap.y();
+    const PiecewisePolynomialPath poly({{0.0, 0.5 * T, x0, y0}, {0.5 * T, T, x1, y1}});
+    expect_distance_range(poly, 0.0, T, what + " polynomial");
+    expect_distance_range(poly, a, b, what + " polynomial, part");
+    // Lines, some passing close by the origin (least inside the segment).
+    const Eigen::Vector2d p(u(rng), u(rng)),
+        q = trial % 2 ? Eigen::Vector2d(-p + 0.1 * Eigen::Vector2d(u(rng), 0.0)) : Eigen::Vector2d(u(rng), u(rng));
+    for (TimeLaw law : {TimeLaw::quintic, TimeLaw::bang_bang}) {
+      const StraightLinePath line(p, q, law, 0.0, T);
+      expect_distance_range(line, 0.0, T, what + " line");
+      expect_distance_range(line, a, b, what + " line, part");
+    }
+    // Circles around or away from the origin, part of a turn or several, either way round.
+    const Eigen::Vector2d c =
+        trial % 3 == 0 ? Eigen::Vector2d(0.1 * u(rng), 0.1 * u(rng)) : Eigen::Vector2d(u(rng), u(rng));
+    for (TimeLaw law : {TimeLaw::quintic, TimeLaw::constant}) {
+      const CirclePath circle(c, 0.2 + (u(rng) + 1.0) / 2.0, 3.0 * u(rng), 2.0 * u(rng), 0.0, T, law);
+      expect_distance_range(circle, 0.0, T, what + " circle");
+      expect_distance_range(circle, a, b, what + " circle, part");
+    }
+  }
+}
+
+// A pass by the origin at distance d, inside a fixed sampling's step for small d: found where it is,
+// by a polynomial and by a line.
+TEST(Paths, DistanceRangeFindsANarrowDip) {
+  const double c = 0.123456789;  // not on any round sampling grid
+  for (double d : {1e-3, 1e-6, 1e-9}) {
+    const PiecewisePolynomialPath poly({{0.0, 1.0, {-2.0 * c, 2.0}, {d}}});  // x = 2 (t - c), y = d
+    const StraightLinePath line({-2.0 * c, d}, {2.0 * (1.0 - c), d}, TimeLaw::quintic, 0.0, 1.0);
+    for (const Path* path : {static_cast<const Path*>(&poly), static_cast<const Path*>(&line)}) {
+      const Path::DistanceRange r = path->distance_range(0.0, 1.0);
+      EXPECT_NEAR(r.least, d, 1e-9 * d) << d;
+      EXPECT_NEAR(path->eval(r.t_least).x.x(), 0.0, 1e-12) << d;
+      EXPECT_NEAR(r.greatest, std::hypot(2.0 * (1.0 - c), d), 1e-12) << d;
+    }
+  }
 }
 
 }  // namespace

@@ -20,7 +20,13 @@ constexpr double kContinuityTolerance = 1e-6;  // m and m/s, position and veloci
 
 std::string fmt(double v) { return format_number(v, 10); }
 
-std::string fmt(const Eigen::Vector2d& v) { return "(" + fmt(v.x()) + ", " + fmt(v.y()) + ")"; }
+std::string fmt(const Eigen::Vector2d& v) {
+  std::string s = "(";  // (built in steps: GCC 12 warns falsely on "(" + string under -O3)
+  s += fmt(v.x());
+  s += ", ";
+  s += fmt(v.y());
+  return s + ")";
+}
 
 PlanarChain parse_robot(const JsonField& r) {
   r.only_keys({"type", "gravity", "links", "tau_max", "tau_min", "note"});
@@ -28,7 +34,8 @@ PlanarChain parse_robot(const JsonField& r) {
   PlanarChain c;
   if (const auto g = r.find("gravity")) c.gravity = g->vector(2);
   const JsonField links = r.at("links");
-  if (links.size() < 2) links.fail("an array of at least 2 links (a redundant planar arm)");
+  if (links.size() < 2 || links.size() > static_cast<std::size_t>(kMaxLinks))
+    links.fail("an array of 2 to " + std::to_string(kMaxLinks) + " links (a redundant planar arm)");
   for (std::size_t i = 0; i < links.size(); ++i) {
     const JsonField l = links.at(i);
     l.only_keys({"mass", "length", "com", "inertia"});
@@ -74,13 +81,19 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
   if (type == "piecewise-polynomial") {
     p.only_keys({"type", "segments", "note"});
     const JsonField segs = p.at("segments");
-    if (segs.size() == 0) segs.fail("a non-empty array of segments");
+    if (segs.size() == 0 || segs.size() > kMaxSegments)
+      segs.fail("a non-empty array of at most " + std::to_string(kMaxSegments) + " segments");
     std::vector<PiecewisePolynomialPath::Segment> v;
     for (std::size_t k = 0; k < segs.size(); ++k) {
       const JsonField s = segs.at(k);
       s.only_keys({"t0", "t1", "x", "y"});
       PiecewisePolynomialPath::Segment seg{s.at("t0").number(), s.at("t1").number(), s.at("x").numbers(),
                                            s.at("y").numbers()};
+      for (const char* axis : {"x", "y"})
+        if (s.at(axis).size() > kMaxCoefficients)
+          s.at(axis).fail("at most " + std::to_string(kMaxCoefficients) + " coefficients (degree " +
+                              std::to_string(kMaxCoefficients - 1) + ")",
+                          std::to_string(s.at(axis).size()) + " coefficients");
       if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
       if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
         s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) + " (segments must be contiguous)",
@@ -127,7 +140,9 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration) {
   type_field.fail("\"piecewise-polynomial\", \"line\" or \"circle\"");
 }
 
-// The path must stay where the arm can reach: within [r_min, r_max] of the base.
+// The path must stay where the arm can reach: within [r_min, r_max] of the base, over [0, duration].
+// The extremes of |X| are found exactly (Path::distance_range), so no excursion between samples
+// goes unseen.
 void check_reach(const JsonField& field, const PlanarChain& c, const Path& path, double duration) {
   double total = 0.0, longest = 0.0;
   for (const Link& l : c.links) {
@@ -135,14 +150,10 @@ void check_reach(const JsonField& field, const PlanarChain& c, const Path& path,
     longest = std::max(longest, l.length);
   }
   const double r_min = std::max(0.0, 2.0 * longest - total);
-  constexpr int kSamples = 2000;
-  for (int k = 0; k <= kSamples; ++k) {
-    const double t = duration * k / kSamples;
-    const double r = path.eval(t).x.norm();
-    if (r > total + 1e-12 || r < r_min - 1e-12)
-      field.fail("a path within the arm's reach, " + fmt(r_min) + " <= |X| <= " + fmt(total),
-                 "|X| = " + fmt(r) + " at t = " + fmt(t));
-  }
+  const std::string expected = "a path within the arm's reach, " + fmt(r_min) + " <= |X| <= " + fmt(total);
+  const Path::DistanceRange r = path.distance_range(0.0, duration);
+  if (!(r.greatest <= total + 1e-12)) field.fail(expected, "|X| = " + fmt(r.greatest) + " at t = " + fmt(r.t_greatest));
+  if (!(r.least >= r_min - 1e-12)) field.fail(expected, "|X| = " + fmt(r.least) + " at t = " + fmt(r.t_least));
 }
 
 }  // namespace
@@ -176,6 +187,10 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   pb.duration = root.at("duration").positive();
   pb.dt = root.at("dt").positive();
   if (pb.dt > pb.duration) root.at("dt").fail("a step no longer than the duration " + fmt(pb.duration), fmt(pb.dt));
+  if (const double nodes = pb.duration / pb.dt; !(nodes <= kMaxNodes))
+    root.at("dt").fail("a step giving at most " + fmt(kMaxNodes) + " nodes (duration / dt), dt >= " +
+                           fmt(pb.duration / kMaxNodes) + " s for the duration " + fmt(pb.duration) + " s",
+                       fmt(pb.dt) + " (" + fmt(nodes) + " nodes)");
 
   const JsonField path_field = root.at("path");
   pb.path = parse_path(path_field, pb.duration);

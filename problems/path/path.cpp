@@ -48,6 +48,75 @@ Scalar3 polynomial(const std::vector<double>& c, double t) {
   return r;
 }
 
+// sum_k c_k t^k by Horner's rule.
+double value(const std::vector<double>& c, double t) {
+  double r = 0.0;
+  for (auto k = c.size(); k-- > 0;) r = r * t + c[k];
+  return r;
+}
+
+std::vector<double> derivative(const std::vector<double>& c) {
+  std::vector<double> d;
+  for (std::size_t k = 1; k < c.size(); ++k) d.push_back(static_cast<double>(k) * c[k]);
+  return d;
+}
+
+std::vector<double> product(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.empty() || b.empty()) return {};
+  std::vector<double> p(a.size() + b.size() - 1, 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) p[i + j] += a[i] * b[j];
+  return p;
+}
+
+// Appends the real roots in [lo, hi] of the polynomial c (ascending powers). Between consecutive
+// roots of its derivative (found the same way) the polynomial is monotone, so each such interval
+// holds at most one root, where the sign changes, and bisection finds it to rounding.
+void roots_in(std::vector<double> c, double lo, double hi, std::vector<double>& out) {
+  while (!c.empty() && c.back() == 0.0) c.pop_back();
+  if (c.size() <= 1) return;  // a constant: no isolated roots
+  if (c.size() == 2) {
+    const double t = -c[0] / c[1];
+    if (t >= lo && t <= hi) out.push_back(t);
+    return;
+  }
+  std::vector<double> ends{lo};
+  roots_in(derivative(c), lo, hi, ends);
+  ends.push_back(hi);
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t i = 0; i + 1 < ends.size(); ++i) {
+    double p = ends[i], q = ends[i + 1];
+    double fp = value(c, p);
+    const double fq = value(c, q);
+    if (fp == 0.0) out.push_back(p);
+    if (fp == 0.0 || fq == 0.0 || (fp < 0.0) == (fq < 0.0)) continue;  // no sign change (or NaN)
+    for (int k = 0; k < 200; ++k) {                                    // 200 halvings: far below rounding
+      const double m = 0.5 * (p + q);
+      if (!(m > p && m < q)) break;
+      const double fm = value(c, m);
+      if (fm == 0.0) {
+        p = q = m;
+        break;
+      }
+      if ((fm < 0.0) == (fp < 0.0)) {
+        p = m;
+        fp = fm;
+      } else {
+        q = m;
+      }
+    }
+    out.push_back(0.5 * (p + q));
+  }
+  if (value(c, hi) == 0.0) out.push_back(hi);
+}
+
+// Adds |x| at t to the range.
+void extend(Path::DistanceRange& r, bool first, double t, const Eigen::Vector2d& x) {
+  const double d = x.norm();
+  if (first || !(d >= r.least)) r.least = d, r.t_least = t;  // NaN wins, so it is seen
+  if (first || !(d <= r.greatest)) r.greatest = d, r.t_greatest = t;
+}
+
 }  // namespace
 
 int Path::piece_at(double t) const {
@@ -67,6 +136,31 @@ PathPoint PiecewisePolynomialPath::eval(double t, int piece) const {
   return {{x.s, y.s}, {x.sd, y.sd}, {x.sdd, y.sdd}};
 }
 
+Path::DistanceRange PiecewisePolynomialPath::distance_range(double a, double b) const {
+  DistanceRange r;
+  bool first = true;
+  const int last = num_pieces() - 1;
+  for (int k = 0; k <= last; ++k) {
+    const Segment& s = segments_[static_cast<std::size_t>(k)];
+    const double lo = k == 0 ? a : std::max(a, s.t0), hi = k == last ? b : std::min(b, s.t1);
+    if (!(lo <= hi)) continue;
+    // Extrema of |X|^2 inside: roots of d|X|^2/dt / 2 = x x' + y y'.
+    std::vector<double> t{lo, hi};
+    const std::vector<double> half_slope = [&] {
+      std::vector<double> p = product(s.x, derivative(s.x)), q = product(s.y, derivative(s.y));
+      if (p.size() < q.size()) std::swap(p, q);
+      for (std::size_t i = 0; i < q.size(); ++i) p[i] += q[i];
+      return p;
+    }();
+    roots_in(half_slope, lo, hi, t);
+    for (double ti : t) {
+      extend(r, first, ti, eval(ti, k).x);
+      first = false;
+    }
+  }
+  return r;
+}
+
 StraightLinePath::StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law, double t0, double t1)
     : start_(start), end_(end), law_(law) {
   breaks_ = law == TimeLaw::quintic ? std::vector<double>{t0, t1} : std::vector<double>{t0, 0.5 * (t0 + t1), t1};
@@ -76,6 +170,36 @@ PathPoint StraightLinePath::eval(double t, int piece) const {
   const Scalar3 s = time_law(law_, t, breaks_.front(), breaks_.back(), piece);
   const Eigen::Vector2d d = end_ - start_;
   return {start_ + s.s * d, s.sd * d, s.sdd * d};
+}
+
+// The positions of [a, b] (within the time law's span, where s is monotone) are the segment from
+// X(a) to X(b): farthest from the origin at an end, nearest at the foot of the perpendicular.
+Path::DistanceRange StraightLinePath::distance_range(double a, double b) const {
+  const double t0 = breaks_.front(), t1 = breaks_.back();
+  a = std::clamp(a, t0, t1);
+  b = std::clamp(b, t0, t1);
+  const Eigen::Vector2d p = eval(a).x, q = eval(b).x, d = q - p;
+  DistanceRange r;
+  extend(r, true, a, p);
+  extend(r, false, b, q);
+  const double dd = d.squaredNorm();
+  if (dd > 0.0) {
+    const double u = std::clamp(-p.dot(d) / dd, 0.0, 1.0);
+    if (u > 0.0 && u < 1.0) {
+      // The time of the foot: s(t) = s(a) + u (s(b) - s(a)), by bisection on the monotone law.
+      const double sa = (p - start_).dot(end_ - start_), sb = (q - start_).dot(end_ - start_);
+      const double target = sa + u * (sb - sa);
+      double lo = a, hi = b;
+      for (int k = 0; k < 200 && lo < hi; ++k) {
+        const double m = 0.5 * (lo + hi);
+        if (!(m > lo && m < hi)) break;
+        ((eval(m).x - start_).dot(end_ - start_) < target ? lo : hi) = m;
+      }
+      const double d_foot = (p + u * d).norm();
+      if (!(d_foot >= r.least)) r.least = d_foot, r.t_least = 0.5 * (lo + hi);
+    }
+  }
+  return r;
 }
 
 CirclePath::CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions, double t0,
@@ -90,6 +214,42 @@ PathPoint CirclePath::eval(double t, int /*piece*/) const {
   const double th = start_angle_ + span * s.s, thd = span * s.sd, thdd = span * s.sdd;
   const Eigen::Vector2d u(std::cos(th), std::sin(th)), v(-u.y(), u.x());
   return {centre_ + radius_ * u, radius_ * thd * v, radius_ * (thdd * v - thd * thd * u)};
+}
+
+// theta is monotone over the law's span, so over [a, b] it covers [theta(a), theta(b)]; |X|^2 =
+// |c|^2 + rho^2 + 2 rho |c| cos(theta - phi), phi the centre's direction, is greatest where theta
+// passes phi (mod 2 pi), least where it passes phi + pi, and otherwise at an end.
+Path::DistanceRange CirclePath::distance_range(double a, double b) const {
+  const double t0 = breaks_.front(), t1 = breaks_.back();
+  a = std::clamp(a, t0, t1);
+  b = std::clamp(b, t0, t1);
+  const double span = 2.0 * std::numbers::pi * revolutions_;
+  const auto theta = [&](double t) { return start_angle_ + span * time_law(law_, t, t0, t1, 0).s; };
+  DistanceRange r;
+  extend(r, true, a, eval(a).x);
+  extend(r, false, b, eval(b).x);
+  const double ta = theta(a), tb = theta(b), lo = std::min(ta, tb), hi = std::max(ta, tb);
+  const double phi = std::atan2(centre_.y(), centre_.x()), c = centre_.norm();
+  // The time at which theta first passes `target` (mod 2 pi) in [lo, hi], if it does.
+  const auto passes = [&](double target, double& t) {
+    const double turn = 2.0 * std::numbers::pi;
+    const double th = target + turn * std::ceil((lo - target) / turn);
+    if (!(th <= hi)) return false;
+    double x = a, y = b;  // bisection on the monotone theta(t)
+    const bool rising = tb >= ta;
+    for (int k = 0; k < 200; ++k) {
+      const double m = 0.5 * (x + y);
+      if (!(m > x && m < y)) break;
+      ((theta(m) < th) == rising ? x : y) = m;
+    }
+    t = 0.5 * (x + y);
+    return true;
+  };
+  double t = 0.0;
+  if (passes(phi, t)) r.greatest = c + radius_, r.t_greatest = t;
+  if (passes(phi + std::numbers::pi, t) && !(std::abs(c - radius_) >= r.least))
+    r.least = std::abs(c - radius_), r.t_least = t;
+  return r;
 }
 
 }  // namespace rrb

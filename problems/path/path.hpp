@@ -29,6 +29,14 @@ class Path {
   // Values of piece k at t (t within that piece's span; at its ends the one-sided values).
   virtual PathPoint eval(double t, int piece) const = 0;
   PathPoint eval(double t) const { return eval(t, piece_at(t)); }
+  // The least and greatest distance |X(t)| from the origin over t in [a, b] (a <= b) and where they
+  // are, exact but for rounding: from the geometry of a line or circle (over the span of their time
+  // law), and for polynomials at the ends and at every real root of d|X|^2/dt (the first and last
+  // pieces extend past the path's ends as eval's do). Not finite when the path is not.
+  struct DistanceRange {
+    double least = 0.0, t_least = 0.0, greatest = 0.0, t_greatest = 0.0;
+  };
+  virtual DistanceRange distance_range(double a, double b) const = 0;
 
  protected:
   std::vector<double> breaks_;
@@ -44,6 +52,7 @@ class PiecewisePolynomialPath final : public Path {
   explicit PiecewisePolynomialPath(std::vector<Segment> segments);  // contiguous, t0 < t1
   using Path::eval;
   PathPoint eval(double t, int piece) const override;
+  DistanceRange distance_range(double a, double b) const override;
   const std::vector<Segment>& segments() const { return segments_; }
 
  private:
@@ -62,6 +71,7 @@ class StraightLinePath final : public Path {
   StraightLinePath(Eigen::Vector2d start, Eigen::Vector2d end, TimeLaw law, double t0, double t1);
   using Path::eval;
   PathPoint eval(double t, int piece) const override;
+  DistanceRange distance_range(double a, double b) const override;
 
  private:
   Eigen::Vector2d start_, end_;
@@ -76,6 +86,7 @@ class CirclePath final : public Path {
              TimeLaw law = TimeLaw::quintic);
   using Path::eval;
   PathPoint eval(double t, int piece) const override;
+  DistanceRange distance_range(double a, double b) const override;
 
  private:
   Eigen::Vector2d centre_;
