@@ -72,6 +72,7 @@ struct RunArgs {
 
 int cmd_run(const RunArgs& a) {
   // Everything is read and validated before the first run, so bad input never half-writes.
+  if (a.optimise_start) check_start_search(a.start);
   std::vector<Problem> problems;
   for (const auto& n : a.problems) problems.push_back(load_catalogue_problem(n));
   for (const auto& f : a.problem_files) problems.push_back(read_problem_file(f));

@@ -185,6 +185,21 @@ TEST_F(Cli, SameRunTwiceGivesIdenticalResultsButTimings) {
   }
 }
 
+// The start search measures a local method's rollout; a whole-path method is refused before any run.
+TEST_F(Cli, OptimiseStartRefusesAWholePathMethod) {
+  const fs::path out = dir_ / "r.json";
+  const Output o = rrbench("run -m hs-pinv --optimise-start --start-method ipopt-inf-global --out " + out.string());
+  EXPECT_EQ(o.status, 2) << o.text;
+  // Before any work: the message is the whole output, not the tail of a progress line.
+  EXPECT_EQ(o.text.rfind("rrbench: command line: --start-method ipopt-inf-global: expected a local method", 0), 0u)
+      << o.text;
+  EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
+  EXPECT_FALSE(fs::exists(out));
+  // A local method is accepted, so the refusal is the method's kind, not the option.
+  const Output ok = rrbench("run -m hs-pinv --optimise-start --start-method hs-pinv --out " + out.string());
+  EXPECT_EQ(ok.status, 0) << ok.text;
+}
+
 TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
   const fs::path out = dir_ / "r.json";
   // hs-pinv on the long problem takes ~20 ms; the second run is long enough to interrupt.

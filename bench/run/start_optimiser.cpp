@@ -47,13 +47,18 @@ double objective(const Problem& p, const MethodSpec& spec, const std::string& ki
 
 }  // namespace
 
-StartResult optimise_start(const Problem& p, const StartSearch& search) {
+void check_start_search(const StartSearch& search) {
   if (search.objective != "beta0" && search.objective != "peak")
     throw InputError("command line", "--start-objective", "beta0 or peak", "\"" + search.objective + "\"");
   const MethodSpec spec = parse_method_spec(search.method, "command line", "--start-method " + search.method);
   if (!make_method(spec).method)
     throw InputError("command line", "--start-method " + search.method, "a local method (one that runs step by step)",
                      "the whole-path method " + spec.method);
+}
+
+StartResult optimise_start(const Problem& p, const StartSearch& search) {
+  check_start_search(search);
+  const MethodSpec spec = parse_method_spec(search.method, "command line", "--start-method " + search.method);
   const int n = p.robot.dof(), d = n - 2;
   if (d < 1)
     throw InputError(p.source, "/robot/links", "a redundant arm (n > 2) for --optimise-start",

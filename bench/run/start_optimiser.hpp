@@ -23,7 +23,12 @@ struct StartResult {
   nlohmann::json info;  // objective, method, algorithm, evaluations, value at the given and chosen q0, both q0
 };
 
-// Throws InputError for a bad objective or method name; the search itself never throws.
+// Throws InputError for a bad objective, or a method name that is not a local method's: the checks
+// optimise_start makes first, for a caller to make before any work.
+void check_start_search(const StartSearch& search);
+
+// Throws InputError as check_start_search does, or for an arm that is not redundant; the search
+// itself never throws.
 StartResult optimise_start(const Problem& p, const StartSearch& search);
 
 }  // namespace rrb
