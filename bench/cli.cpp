@@ -6,12 +6,15 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <set>
+#include <thread>
 
 #include "bench/paper/paper_note.hpp"
 #include "bench/record/atomic_file.hpp"
@@ -96,7 +99,7 @@ int cmd_run(const RunArgs& a) {
     check_output_folder("--out", a.out);
     check_not_an_input("--out", a.out, a.problem_files);
   }
-  const OutputLock lock("--out", a.out);
+  OutputLock lock("--out", a.out);
 
   RolloutOptions ro;
   ro.record_series = a.series;
@@ -106,6 +109,26 @@ int cmd_run(const RunArgs& a) {
   std::signal(SIGTERM, on_signal);
   std::vector<RunRecord> runs;
   const std::size_t total = problems.size() * specs.size();
+  std::mutex writing;  // held while runs or the results file change, so the watchdog never cuts a write
+  const auto say_interrupted = [&] {
+    std::cout << markdown_table(runs) << std::flush;
+    std::cerr << "\ninterrupted: " << runs.size() << " of " << total << " runs finished"
+              << (a.out.empty() ? "" : " and written to " + a.out) << "\n";
+  };
+  // The interrupt's backstop: a run in flight that has not stopped a second after the signal (a
+  // method without a stop check, or a solver inside one long call, such as MUMPS analysing a large
+  // whole-path system before Ipopt's first iteration) is abandoned by ending the process, between
+  // writes: every finished run is on disk already.
+  std::atomic<bool> done{false};
+  std::thread watchdog([&] {
+    while (!done && !g_interrupted) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (int i = 0; i < 50 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (done) return;
+    const std::lock_guard<std::mutex> hold(writing);
+    say_interrupted();
+    lock.release();
+    std::_Exit(130);
+  });
   for (std::size_t pi = 0; pi < problems.size(); ++pi)
     for (const auto& spec : specs) {
       const Problem& p = problems[pi];
@@ -117,16 +140,18 @@ int cmd_run(const RunArgs& a) {
       if (g_interrupted || run.interrupted) break;  // the run in flight was cut short: not a result
       std::cerr << " " << to_string(run.status) << "\n";
       // Written after every run, atomically: an interruption loses at most the run in flight.
+      const std::lock_guard<std::mutex> hold(writing);
       if (!a.out.empty()) store_series(a.out, run);
       runs.push_back(std::move(run));
       if (!a.out.empty()) write_results_file(a.out, new_document(runs));
     }
-  std::cout << markdown_table(runs);
+  done = true;
+  watchdog.join();
   if (g_interrupted) {
-    std::cerr << "\ninterrupted: " << runs.size() << " of " << total << " runs finished"
-              << (a.out.empty() ? "" : " and written to " + a.out) << "\n";
+    say_interrupted();
     return 130;
   }
+  std::cout << markdown_table(runs);
   if (!a.out.empty()) std::cerr << "wrote " << a.out << "\n";
   return 0;
 }

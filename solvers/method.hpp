@@ -10,6 +10,7 @@
 //     RRB_REGISTER_LOCAL_METHOD(MyMethod, "my-method", "one-line summary");
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -61,10 +62,16 @@ struct PathResult {
   nlohmann::json counters = nlohmann::json::object();  // e.g. iterations, constraint violation
 };
 
-// What the runner offers a whole-path method: a local method's trajectory for initialisation.
+// What the runner offers a whole-path method: a local method's trajectory for initialisation, and
+// the run's limits, which the method honours while it works (an optimiser's per-iteration callback).
 struct PathContext {
-  // Rolls out a local method given as "name[:k=v,...]"; an empty trajectory if it fails early.
+  // Rolls out a local method given as "name[:k=v,...]"; an empty trajectory if it fails early (or
+  // is stopped or runs out of time: the rollout keeps to the limits below).
   std::function<Trajectory(const std::string& spec)> rollout_local;
+  // Polled; once it reads true, solve() should return at once (the runner abandons the run).
+  const std::atomic<bool>* stop = nullptr;
+  // Wall-clock seconds from the call of solve() (0: none); past them, return with Status::time_limit.
+  double time_limit_s = 0.0;
 };
 
 // A method that plans the whole path at once (direct transcription and the like).

@@ -14,8 +14,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -231,6 +234,71 @@ TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
   }
   for (const auto& r : j["runs"]) EXPECT_EQ(r["summary"]["steps"].get<int>() + 1, r["summary"]["nodes"].get<int>());
   EXPECT_TRUE(no_temporaries(dir_));
+}
+
+// Runs rrbench with `args` in a child (its output to `log`), sends `sig` after `delay_s`, and waits:
+// the exit status and the seconds from the signal to the exit.
+struct Signalled {
+  int status = -1;  // exit status, -1 when it did not exit normally
+  double seconds = 0.0;
+  std::string text;
+};
+Signalled signal_after(const std::string& args, int sig, double delay_s, const fs::path& log) {
+  const std::string cmd = "exec " + std::string(RRB_RRBENCH) + " " + args + " >" + log.string() + " 2>&1";
+  Signalled s;
+  const pid_t pid = fork();
+  if (pid < 0) return s;
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(pid, sig);
+  int w = 0;
+  waitpid(pid, &w, 0);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  s.status = WIFEXITED(w) ? WEXITSTATUS(w) : -1;
+  s.text = slurp(log);
+  return s;
+}
+
+// An interrupt abandons the run in flight promptly, whatever the method: a whole-path Ipopt solve
+// (stopped by its per-iteration callback, or by the command's backstop while MUMPS analyses the
+// system before the first iteration) and a local method repeated many times. The bound is a
+// liveness check, not a speed target: either would run on for a minute or more unstopped.
+TEST_F(Cli, InterruptAbandonsTheRunInFlightPromptly) {
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"run -p long-3r-circles -m ipopt-inf-global:nodes=20000", SIGINT},
+      {"run -p long-3r-circles -m ipopt-inf-local --repeat 50", SIGTERM}};
+  for (const auto& [args, sig] : cases) {
+    const fs::path out = dir_ / "r.json";
+    const Signalled s = signal_after(args + " --out " + out.string(), sig, 3.0, dir_ / "log.txt");
+    std::cout << args << ": exited " << s.seconds << " s after signal " << sig << "\n";
+    EXPECT_EQ(s.status, 130) << args << "\n" << s.text;
+    EXPECT_LT(s.seconds, 10.0) << args;
+    EXPECT_NE(s.text.find("interrupted: 0 of 1 runs finished"), std::string::npos) << args << "\n" << s.text;
+    EXPECT_FALSE(fs::exists(out)) << args;  // the run in flight is not a result
+    EXPECT_FALSE(fs::exists(out.string() + ".lock")) << args;
+    EXPECT_TRUE(no_temporaries(dir_));
+  }
+}
+
+// --time-limit bounds a whole-path solve too: the run is recorded time_limit, well before Ipopt would
+// have finished (a minute or more at this size).
+TEST_F(Cli, TimeLimitBoundsAWholePathSolve) {
+  const fs::path out = dir_ / "r.json";
+  const auto t0 = std::chrono::steady_clock::now();
+  const Output o =
+      rrbench("run -p long-3r-circles -m ipopt-inf-global:nodes=5000 --time-limit 2 --out " + out.string());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "ipopt-inf-global with --time-limit 2: " << seconds << " s in all\n";
+  ASSERT_EQ(o.status, 0) << o.text;
+  const auto j = nlohmann::json::parse(slurp(out));
+  ASSERT_EQ(j["runs"].size(), 1u);
+  EXPECT_EQ(j["runs"][0]["status"], "time_limit") << j["runs"][0].dump();
+  EXPECT_NE(j["runs"][0]["message"].get<std::string>().find("2 s"), std::string::npos) << j["runs"][0].dump();
+  EXPECT_LT(seconds, 20.0);
 }
 
 }  // namespace

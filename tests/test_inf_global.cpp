@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -12,12 +14,14 @@
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench/record/results_io.hpp"
 #include "bench/run/rollout.hpp"
 #include "bench/run/runner.hpp"
 #include "problems/io/problem_file.hpp"
+#include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/kernels/transcription.hpp"
 #include "solvers/method.hpp"
 
@@ -504,6 +508,61 @@ TEST(InfGlobalMethod, RegisteredWithItsOptionsAndReportsAFailedStartAsAStatus) {
   EXPECT_EQ(r.at("status"), "not_converged");
   EXPECT_FALSE(r.at("message").get<std::string>().empty());
   EXPECT_TRUE(std::isfinite(peak_of(r)));
+}
+
+// A stop flag and a wall-clock limit reach Ipopt through its intermediate callback: either ends the
+// solve at the next iteration, with its own status, where the same solve otherwise goes on.
+TEST(IpoptAdapter, StopFlagAndWallClockLimitEndTheSolveAtTheNextIteration) {
+  NlpProblem nlp;  // Rosenbrock's valley from (-1.2, 1): many L-BFGS iterations
+  nlp.n = 2;
+  nlp.x_lo = VectorXd::Constant(2, -1e20);
+  nlp.x_hi = VectorXd::Constant(2, 1e20);
+  nlp.g_lo = nlp.g_hi = VectorXd(0);
+  nlp.x0 = Eigen::Vector2d(-1.2, 1.0);
+  std::atomic<bool> stop{false};
+  int evaluations = 0, stop_at = -1;
+  double sleep_s = 0.0;
+  nlp.f = [&](const VectorXd& x) {
+    if (++evaluations == stop_at) stop = true;  // as a signal handler would, from outside the solver
+    if (sleep_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(sleep_s));
+    return 100.0 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1.0 - x[0], 2);
+  };
+  nlp.grad_f = [](const VectorXd& x, Eigen::Ref<VectorXd> g) {
+    g[0] = -400.0 * x[0] * (x[1] - x[0] * x[0]) - 2.0 * (1.0 - x[0]);
+    g[1] = 200.0 * (x[1] - x[0] * x[0]);
+  };
+  nlp.g = [](const VectorXd&, Eigen::Ref<VectorXd>) {};
+  nlp.jacobian = [](const VectorXd&, Eigen::Ref<VectorXd>) {};
+  IpoptSettings st;
+  st.max_iter = 1000;
+  const IpoptOutcome free = IpoptSolver(st).solve(nlp);
+  ASSERT_EQ(free.status, Status::ok) << free.message;
+  ASSERT_GT(free.iterations, 6);
+  EXPECT_FALSE(free.interrupted);
+  const int free_evaluations = evaluations;
+
+  // The flag, set at the fifth evaluation: at most five iterations, then interrupted.
+  st.stop = &stop;
+  stop_at = 5;
+  evaluations = 0;
+  const IpoptOutcome stopped = IpoptSolver(st).solve(nlp);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_EQ(stopped.status, Status::solver_error);
+  EXPECT_NE(stopped.message.find("interrupted"), std::string::npos) << stopped.message;
+  EXPECT_LE(stopped.iterations, 5);
+
+  // At a fixed cost per evaluation, a limit of a fifth of what the free solve's evaluations cost:
+  // time_limit, before the free solve's iteration count.
+  st.stop = nullptr;
+  stop = false;
+  sleep_s = 0.005;
+  st.max_wall_time = 0.2 * sleep_s * free_evaluations;
+  evaluations = 0;
+  const IpoptOutcome timed = IpoptSolver(st).solve(nlp);
+  EXPECT_EQ(timed.status, Status::time_limit) << timed.message;
+  EXPECT_FALSE(timed.interrupted);
+  EXPECT_LT(timed.iterations, free.iterations);
+  EXPECT_NE(timed.message.find("wall-clock limit"), std::string::npos) << timed.message;
 }
 
 }  // namespace

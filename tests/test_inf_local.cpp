@@ -9,6 +9,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -356,6 +357,40 @@ TEST(NloptAdapter, DirectFindsTheGlobalMinimumOfABoxedMultimodalFunction) {
     EXPECT_EQ(o2.status, Status::not_converged) << o2.message;
     EXPECT_NE(o2.message.find("MAXEVAL_REACHED"), std::string::npos) << o2.message;
   }
+}
+
+// A stop flag set from outside (as by a signal handler) forces NLopt to stop at the next evaluation,
+// where the same search otherwise runs to its budget.
+TEST(NloptAdapter, StopFlagForcesAStopAtTheNextEvaluation) {
+  std::atomic<bool> stop{false};
+  int evaluations = 0, stop_at = -1;
+  NloptProblem prob;
+  prob.n = 2;
+  prob.x_lo = Eigen::Vector2d(-2, -2);
+  prob.x_hi = Eigen::Vector2d(2, 2);
+  prob.x0 = Eigen::Vector2d(1, 0);
+  prob.f = [&](const Eigen::Ref<const VectorXd>& x, Eigen::Ref<VectorXd>) {
+    if (++evaluations == stop_at) stop = true;
+    return std::pow(x[0] * x[0] - 1, 2) + std::pow(x[1] - 0.5, 2) + 0.3 * x[0];
+  };
+  NloptSettings st;
+  st.algorithm = "GN_DIRECT_L";
+  st.maxeval = 500;
+  st.xtol_rel = 0;
+  st.ftol_rel = 0;
+  st.stop = &stop;
+  const NloptOutcome free = NloptSolver(st).solve(prob);
+  EXPECT_EQ(free.result, "MAXEVAL_REACHED") << free.message;
+  EXPECT_FALSE(free.interrupted);
+  ASSERT_GT(free.evaluations, 50);
+  evaluations = 0;
+  stop_at = 50;
+  const NloptOutcome out = NloptSolver(st).solve(prob);
+  EXPECT_TRUE(out.interrupted);
+  EXPECT_EQ(out.status, Status::solver_error);
+  EXPECT_EQ(out.result, "FORCED_STOP") << out.message;
+  EXPECT_NE(out.message.find("interrupted"), std::string::npos) << out.message;
+  EXPECT_EQ(out.evaluations, stop_at);  // the evaluation after the flag was refused
 }
 
 TEST(NloptAdapter, SlsqpSolvesASmallConstrainedProblemAndReusesItself) {

@@ -51,8 +51,21 @@ class HangingMethod final : public LocalMethod {
     for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 };
+// A whole-path method that ignores the run's limit: hs-pinv's trajectory, after a sleep of 1.5 s.
+class SlowPathMethod final : public PathMethod {
+ public:
+  using Options = NoOptions;
+  explicit SlowPathMethod(const Options&) {}
+  PathResult solve(const Problem&, const PathContext& context) override {
+    PathResult r;
+    r.trajectory = context.rollout_local("hs-pinv");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    return r;
+  }
+};
 RRB_REGISTER_LOCAL_METHOD(CrashingMethod, "test-crash", "crashes (test only)");
 RRB_REGISTER_LOCAL_METHOD(HangingMethod, "test-hang", "never returns from a step (test only)");
+RRB_REGISTER_PATH_METHOD(SlowPathMethod, "test-slow-path", "a whole path in 1.5 s, whatever the limit (test only)");
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -199,6 +212,34 @@ TEST_F(SuiteTest, CrashAndOverrunBecomeStatusesAndTheSuiteGoesOn) {
   EXPECT_EQ(retried.ran, 2u);
   EXPECT_EQ(retried.reused, 1u);
   EXPECT_EQ(measured(document_to_json(retried.document)["runs"][2]), measured(runs[2]));
+}
+
+// Whole-path cells keep to their limit: a solve that overruns it by less than the kill's grace is
+// time_limit, not ok, and Ipopt's whole-path solve stops itself at the limit (not killed).
+TEST_F(SuiteTest, WholePathCellsOverTheirLimitAreTimeLimit) {
+  const nlohmann::json suite = {{"name", "slow"},
+                                {"defaults", {{"time_limit_s", 1.0}}},
+                                {"experiments",
+                                 {{{"problems", {"paper-3r"}}, {"methods", {"test-slow-path"}}},
+                                  {{"problems", {"long-3r-circles"}}, {"methods", {"ipopt-inf-global:nodes=2000"}}}}}};
+  SuiteRunOptions o;
+  o.out = (dir_ / "out.json").string();
+  std::ostringstream log;
+  o.log = &log;
+  const SuiteOutcome out = run_suite(load_suite(write("s.json", suite).string()), o);
+  ASSERT_EQ(out.ran, 2u) << log.str();
+  const nlohmann::json runs = document_to_json(out.document)["runs"];
+  for (const auto& r : runs) {
+    EXPECT_EQ(r["status"], "time_limit") << r.dump();
+    EXPECT_EQ(r["message"].get<std::string>().find("killed"), std::string::npos) << r.dump();
+    EXPECT_GE(r["wall_s"].get<double>(), 1.0) << r.dump();
+  }
+  // The same slow method without a limit is ok: the status is the limit's doing.
+  const nlohmann::json free = {{"name", "free"},
+                               {"experiments", {{{"problems", {"paper-3r"}}, {"methods", {"test-slow-path"}}}}}};
+  o.out = (dir_ / "free.json").string();
+  const SuiteOutcome f = run_suite(load_suite(write("f.json", free).string()), o);
+  EXPECT_EQ(document_to_json(f.document)["runs"][0]["status"], "ok") << log.str();
 }
 
 TEST_F(SuiteTest, AResultsFileBeingWrittenByAnotherSuiteIsRefused) {

@@ -92,10 +92,11 @@ OutputLock::OutputLock(const std::string& option, const std::string& out) {
   }
 }
 
-OutputLock::~OutputLock() {
+void OutputLock::release() {
   if (fd_ < 0) return;
   ::unlink(path_.c_str());
   ::close(fd_);
+  fd_ = -1;
 }
 
 void check_not_an_input(const std::string& option, const std::string& out, const std::vector<std::string>& inputs) {

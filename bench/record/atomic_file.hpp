@@ -22,7 +22,9 @@ void check_output_folder(const std::string& option, const std::string& path);
 class OutputLock {
  public:
   OutputLock(const std::string& option, const std::string& out);
-  ~OutputLock();
+  ~OutputLock() { release(); }
+  // Removes and unlocks the lock now (for a process about to end without unwinding); then a no-op.
+  void release();
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
 

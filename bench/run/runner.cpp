@@ -1,5 +1,6 @@
 #include "bench/run/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -27,19 +28,26 @@ RunRecord run_local(const Problem& p, const MethodSpec& spec, const RolloutOptio
 
 namespace {
 
-// A whole-path method: solve (timed), then measure the trajectory like a rollout.
+// A whole-path method: solve (timed), then measure the trajectory like a rollout. The method gets
+// the run's stop flag and time limit; a solve that overruns the limit anyway is not ok, and one
+// stopped by the flag is interrupted, as a rollout would be.
 RunRecord run_whole_path(const Problem& p, PathMethod& method, const RolloutOptions& options) {
   using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   PathContext context;
-  context.rollout_local = [&p](const std::string& text) {
+  context.stop = options.stop;
+  context.time_limit_s = options.time_limit_s;
+  context.rollout_local = [&p, &options, t0](const std::string& text) {
     const MethodSpec spec = parse_method_spec(text, "whole-path method", "its initialising method " + text);
     if (!make_method(spec).method) return Trajectory{};
     RolloutOptions o;
     o.record_series = true;
+    o.stop = options.stop;
+    if (options.time_limit_s > 0.0)  // what is left of the run's limit (0 would mean none)
+      o.time_limit_s = std::max(1e-9, options.time_limit_s - std::chrono::duration<double>(Clock::now() - t0).count());
     const RunRecord r = run_local(p, spec, o);
-    return r.status == Status::ok ? trajectory_of(r.series) : Trajectory{};
+    return r.status == Status::ok && !r.interrupted ? trajectory_of(r.series) : Trajectory{};
   };
-  const auto t0 = Clock::now();
   PathResult pr = method.solve(p, context);
   const double solve_s = std::chrono::duration<double>(Clock::now() - t0).count();
   RunRecord r = measure_trajectory(p, pr.trajectory, options.record_series);
@@ -47,6 +55,12 @@ RunRecord run_whole_path(const Problem& p, PathMethod& method, const RolloutOpti
     r.status = pr.status;
     r.message = pr.message;
   }
+  if (options.time_limit_s > 0.0 && solve_s > options.time_limit_s && r.status != Status::time_limit) {
+    r.status = Status::time_limit;
+    r.message = "the run's time limit of " + format_number(options.time_limit_s) + " s was reached (the solve took " +
+                format_number(solve_s) + " s" + (pr.message.empty() ? "" : "; " + pr.message) + ")";
+  }
+  r.interrupted = options.stop && options.stop->load();
   r.kind = RunKind::whole_path;
   r.summary.time_per_path_s = solve_s;
   r.events = std::move(pr.events);
@@ -75,11 +89,15 @@ RunRecord execute_run(const Problem& p, const MethodSpec& spec, const RolloutOpt
     RunRecord r = made.method ? rollout(p, *made.method, o) : run_whole_path(p, *made.path_method, o);
     r.summary.setup_s = setup;
     pooled.insert(pooled.end(), r.step_time_us.begin(), r.step_time_us.end());
+    const bool interrupted = r.interrupted;
     if (rep == 0) {
       first = std::move(r);
       option_values = std::move(made.options);
     }
-    if (first.interrupted) break;
+    if (interrupted) {  // any repetition cut short: the run as a whole is
+      first.interrupted = true;
+      break;
+    }
   }
   first.summary.time_per_step = summarise_times(pooled);
   first.problem = p.name;

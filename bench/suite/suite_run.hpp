@@ -21,7 +21,8 @@ struct SuiteRunOptions {
   Shard shard;                // the slice of cells to run
   bool progress_bar = false;  // redraw one status line (a terminal); otherwise one line per finished cell
   // A cell longer than its limit is killed after this grace (s, at least 1 s): the limit itself is
-  // given to the rollout, which stops cleanly and reports what it measured.
+  // given to the rollout or the whole-path method, which stops cleanly and reports what it measured
+  // (and a whole-path solve that overruns it anyway is recorded time_limit).
   double kill_grace_fraction = 0.1;
   const std::atomic<bool>* stop = nullptr;  // polled; when true, cells in flight are abandoned
   std::ostream* log = nullptr;              // progress and notes (default std::cerr)

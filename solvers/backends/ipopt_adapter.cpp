@@ -4,7 +4,9 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace rrb {
 namespace {
@@ -15,8 +17,13 @@ using Ipopt::Number;
 // Ipopt's TNLP over an NlpProblem; keeps the last primal-dual point for warm starts.
 class Tnlp final : public Ipopt::TNLP {
  public:
+  using Clock = std::chrono::steady_clock;
   const NlpProblem* p = nullptr;
   bool warm = false;
+  // Per solve: when to give up, and why Ipopt was asked to stop.
+  const std::atomic<bool>* stop = nullptr;
+  std::optional<Clock::time_point> deadline;
+  bool stopped = false, timed_out = false;
   // Last solution (also the warm start).
   Eigen::VectorXd x, z_l, z_u, lambda;
   double objective = 0.0, violation = 0.0;
@@ -90,6 +97,13 @@ class Tnlp final : public Ipopt::TNLP {
     const Eigen::VectorXd l = Eigen::Map<const Eigen::VectorXd>(lam, m);
     p->hessian(Eigen::Map<const Eigen::VectorXd>(xx, n), obj_factor, l, Eigen::Map<Eigen::VectorXd>(values, nele));
     return true;
+  }
+  // Once per iteration: false makes Ipopt end the solve with User_Requested_Stop.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (stop && stop->load(std::memory_order_relaxed)) stopped = true;
+    if (deadline && Clock::now() > *deadline) timed_out = true;
+    return !(stopped || timed_out);
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* xx, const Number* zl, const Number* zu, Index m,
                          const Number* g, const Number* lam, Number obj, const Ipopt::IpoptData*,
@@ -188,6 +202,12 @@ IpoptOutcome IpoptSolver::solve(const NlpProblem& problem) {
   }
   Tnlp& t = *impl_->tnlp;
   t.p = &problem;
+  t.stop = impl_->settings.stop;
+  t.deadline.reset();
+  if (impl_->settings.max_wall_time > 0.0)
+    t.deadline = Tnlp::Clock::now() + std::chrono::duration_cast<Tnlp::Clock::duration>(
+                                          std::chrono::duration<double>(impl_->settings.max_wall_time));
+  t.stopped = t.timed_out = false;
   const bool reuse =
       impl_->settings.warm_start && t.have_solution && t.x.size() == problem.n && t.lambda.size() == problem.m;
   t.warm = reuse;
@@ -212,6 +232,15 @@ IpoptOutcome IpoptSolver::solve(const NlpProblem& problem) {
   const auto [status, words] = map_status(s);
   out.status = status;
   out.message = words;
+  if (s == Ipopt::User_Requested_Stop && t.stopped) {
+    out.status = Status::solver_error;
+    out.message = "interrupted (User_Requested_Stop)";
+    out.interrupted = true;
+  } else if (s == Ipopt::User_Requested_Stop && t.timed_out) {
+    out.status = Status::time_limit;
+    out.message = "the wall-clock limit of " + format_number(impl_->settings.max_wall_time) +
+                  " s was reached (User_Requested_Stop)";
+  }
   if (auto stats = impl_->app->Statistics(); Ipopt::IsValid(stats)) out.iterations = stats->IterationCount();
   if (t.have_solution) {
     out.x = t.x;

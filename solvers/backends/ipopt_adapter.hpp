@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -51,6 +52,11 @@ struct IpoptSettings {
                                         // (relative); 0 keeps them exact, as an LP's optimum needs
   std::string mu_strategy;              // Ipopt "mu_strategy" ("monotone", "adaptive"); empty: Ipopt's
                                         // default (adaptive with L-BFGS, monotone with an exact Hessian)
+  // Checked at every Ipopt iteration (its intermediate callback), so a solve ends one iteration
+  // after either: a wall-clock limit per solve (Ipopt 3.11 has no max_wall_time), status
+  // time_limit; and a flag someone else sets (an interrupt), status solver_error, `interrupted`.
+  double max_wall_time = 0.0;               // s (0: none)
+  const std::atomic<bool>* stop = nullptr;  // not owned; nullptr: never
 };
 
 struct IpoptOutcome {
@@ -60,6 +66,7 @@ struct IpoptOutcome {
   double objective = 0.0;
   double constraint_violation = 0.0;  // max |g - clamp(g, g_lo, g_hi)| at the solution
   Eigen::VectorXd x;                  // the final point
+  bool interrupted = false;           // ended because settings.stop read true
 };
 
 // One Ipopt application, configured once and reused for many solves (per-step use needs that).

@@ -34,6 +34,7 @@ struct NloptSolver::Impl {
   const NloptProblem* problem = nullptr;
   int evaluations = 0;
   std::string callback_error;  // what a callback threw or returned that stopped NLopt
+  bool interrupted = false;    // settings.stop read true
   std::vector<double> x, lb, ub;
   Eigen::VectorXd c_eq, c_in;
 
@@ -82,8 +83,17 @@ struct NloptSolver::Impl {
 
   // NLopt callbacks. An exception leaves through NLopt's C++ wrapper, which stops the run and makes
   // optimize() throw the matching NLopt exception; the words stay in callback_error.
+  // An interrupt: NLopt stops at once (nlopt_force_stop, through the wrapper's exception).
+  void poll_stop() {
+    if (settings.stop && settings.stop->load(std::memory_order_relaxed)) {
+      interrupted = true;
+      callback_error = "interrupted";
+      throw nlopt::forced_stop();
+    }
+  }
   static double objective(unsigned nx, const double* xx, double* grad, void* data) {
     Impl& im = *static_cast<Impl*>(data);
+    im.poll_stop();
     ++im.evaluations;
     const Eigen::Map<const Eigen::VectorXd> xm(xx, static_cast<Eigen::Index>(nx));
     Eigen::Map<Eigen::VectorXd> g(grad, grad ? static_cast<Eigen::Index>(nx) : 0);
@@ -125,10 +135,12 @@ struct NloptSolver::Impl {
   }
   static void equality(unsigned m, double* result, unsigned nx, const double* xx, double* grad, void* data) {
     Impl& im = *static_cast<Impl*>(data);
+    im.poll_stop();
     rows(im.problem->equality, "equality", im, m, result, nx, xx, grad);
   }
   static void inequality(unsigned m, double* result, unsigned nx, const double* xx, double* grad, void* data) {
     Impl& im = *static_cast<Impl*>(data);
+    im.poll_stop();
     rows(im.problem->inequality, "inequality", im, m, result, nx, xx, grad);
   }
 };
@@ -167,6 +179,7 @@ NloptOutcome NloptSolver::solve(const NloptProblem& p) {
   im.problem = &p;
   im.evaluations = 0;
   im.callback_error.clear();
+  im.interrupted = false;
   double f = HUGE_VAL;
   bool building = false, ran = false;
   std::string detail;
@@ -235,6 +248,7 @@ NloptOutcome NloptSolver::solve(const NloptProblem& p) {
   if (building) im.opt.reset();  // half built: the next solve builds again
   if (!im.callback_error.empty()) detail = im.callback_error;
   out.evaluations = im.evaluations;
+  out.interrupted = im.interrupted;
 
   if (ran) {
     out.x = Eigen::Map<const Eigen::VectorXd>(im.x.data(), p.n);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -58,6 +59,9 @@ struct NloptSettings {
                                    // stochastic algorithm (NLopt's generator is process-wide); < 0: leave it
   bool budget_is_success = false;  // MAXEVAL_REACHED and MAXTIME_REACHED count as ok (a search run
                                    // to its budget, e.g. GN_DIRECT_L); otherwise not_converged / time_limit
+  // Polled at every objective and constraint evaluation: when it reads true, NLopt is forced to stop
+  // at once (FORCED_STOP, status solver_error, `interrupted`). Not owned; nullptr: never.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct NloptOutcome {
@@ -69,6 +73,7 @@ struct NloptOutcome {
   double equality_violation = 0.0;    // max |c_eq| at x (0 without equality rows)
   double inequality_violation = 0.0;  // max(0, c_in) at x (0 without inequality rows)
   Eigen::VectorXd x;                  // NLopt's final (best) point; also after a failure when NLopt left one
+  bool interrupted = false;           // forced to stop because settings.stop read true
 };
 
 // One NLopt optimiser, configured once and reused for many solves of problems of the same shape

@@ -13,7 +13,11 @@
 // interpolation of its (q, q_dot) and projected onto the path; if that rollout fails, hs-pinv's;
 // if that fails too, q0 carried along the path node by node (minimum-norm Gauss-Newton steps). The
 // initial s is the peak |tau'| of the initial positions under the transcription's own scheme.
+//
+// The run's stop flag and time limit (PathContext) are checked between these stages and at every
+// Ipopt iteration, so an interrupt or the limit ends the solve one iteration later.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -111,7 +115,25 @@ class IpoptInfGlobal final : public PathMethod {
   explicit IpoptInfGlobal(const Options& o) : options_(o) {}
 
   PathResult solve(const Problem& p, const PathContext& context) override {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
     PathResult res;
+    // Between the stages of the set-up, and at every Ipopt iteration: the run's stop and limit.
+    const auto stopped = [&] { return context.stop && context.stop->load(); };
+    const auto left_s = [&] {  // of the time limit; > 0 (0 would mean none)
+      return std::max(1e-9, context.time_limit_s - std::chrono::duration<double>(Clock::now() - start).count());
+    };
+    const auto out_of_time = [&] { return context.time_limit_s > 0.0 && left_s() <= 1e-9; };
+    const auto stop_early = [&](const std::string& stage) {
+      if (stopped()) {
+        res.status = Status::solver_error;
+        res.message = "interrupted " + stage;
+      } else {
+        res.status = Status::time_limit;
+        res.message = "the time limit of " + format_number(context.time_limit_s) + " s was reached " + stage;
+      }
+      return res;
+    };
     std::unique_ptr<Transcription> tr;
     try {
       tr = std::make_unique<Transcription>(p, options_.nodes, options_.objective,
@@ -142,6 +164,7 @@ class IpoptInfGlobal final : public PathMethod {
       if (used != options_.init)
         res.events.push_back({0.0, "init_fallback", {{"requested", options_.init}, {"used", used}}});
     }
+    if (stopped() || out_of_time()) return stop_early("while initialising");
     const MatrixXd q_init = guess.t.size() >= 2 ? sample(p, guess, tr->times()) : carried(p, tr->times());
 
     NlpProblem nlp = tr->nlp();
@@ -154,11 +177,17 @@ class IpoptInfGlobal final : public PathMethod {
     // the exact Hessian needs the adaptive one too (docs/performance-inf-global.md), so it is set
     // explicitly: the L-BFGS default is unchanged.
     st.mu_strategy = "adaptive";
+    if (stopped() || out_of_time()) return stop_early("before the solve");
+    st.stop = context.stop;
+    if (context.time_limit_s > 0.0) st.max_wall_time = left_s();
     IpoptSolver solver(st);
     const IpoptOutcome out = solver.solve(nlp);
 
     res.status = out.status;
     res.message = "Ipopt: " + out.message;
+    if (out.status == Status::time_limit && context.time_limit_s > 0.0)  // Ipopt had what was left of it
+      res.message = "the time limit of " + format_number(context.time_limit_s) + " s was reached in the solve (" +
+                    res.message + ")";
     const bool have_x = out.x.size() == nlp.n && out.x.allFinite();
     if (have_x)
       res.trajectory = tr->trajectory(out.x);
