@@ -2,7 +2,9 @@
 // input, and no results file created or changed by a failed run.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include "run_rrbench.hpp"
@@ -234,6 +236,37 @@ TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
   }
   for (const auto& r : j["runs"]) EXPECT_EQ(r["summary"]["steps"].get<int>() + 1, r["summary"]["nodes"].get<int>());
   EXPECT_TRUE(no_temporaries(dir_));
+}
+
+// Outputs are checked before any work: an output that is one of the inputs, and one another process
+// is writing (its lock taken on the resolved path, so a symlink to it is the same file), are refused
+// with exit 2 and left as they were, by every writer.
+TEST_F(Cli, OutputsThatAreInputsOrLockedAreRefused) {
+  const fs::path problem = dir_ / "p.json";
+  fs::copy_file(fs::path(RRB_SOURCE_DIR) / "problems" / "catalogue" / "paper-3r.json", problem);
+  const std::string before = slurp(problem);
+  const Output same = rrbench("run -m hs-pinv --problem-file " + problem.string() + " --out " + problem.string());
+  EXPECT_EQ(same.status, 2) << same.text;
+  EXPECT_NE(same.text.find("expected an output that is not one of the inputs"), std::string::npos) << same.text;
+  EXPECT_EQ(slurp(problem), before);
+
+  const fs::path out = dir_ / "r.json", link = dir_ / "link.json";
+  ASSERT_EQ(rrbench("run -m hs-pinv --out " + out.string()).status, 0);
+  const std::string results = slurp(out);
+  fs::copy_file(out, dir_ / "in.json");
+  fs::create_symlink(out, link);
+  const int fd = open((out.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);  // another writer's lock
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX), 0);
+  for (const std::string& args :
+       {"run -m hs-pinv --out " + link.string(), "gen chain --n 5 --out " + link.string(),
+        "merge " + (dir_ / "in.json").string() + " -o " + link.string(), "suite paper --out " + link.string()}) {
+    const Output o = rrbench(args);
+    EXPECT_EQ(o.status, 2) << args << ": " << o.text;
+    EXPECT_NE(o.text.find("one locked by another process"), std::string::npos) << args << ": " << o.text;
+    EXPECT_EQ(slurp(out), results) << args;
+  }
+  close(fd);
 }
 
 // Runs rrbench with `args` in a child (its output to `log`), sends `sig` after `delay_s`, and waits:
