@@ -56,16 +56,20 @@ sanitize: deps
 # different aligned-allocation scheme (a false heap-buffer-overflow in Eigen's handmade_aligned_free).
 SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_long_3r_circles|install\.|SpatialVsKdl"
 
-# A bounded libFuzzer run of the loaders (FUZZ_SECONDS, default 60) from the seed corpus; a crash
-# leaves its input in build-fuzz/ and fails the target.
+# Bounded libFuzzer runs from the seed corpora (FUZZ_SECONDS in all, default 60: three quarters to
+# the loaders, fuzz_problem, a quarter to the gnuplot strings, fuzz_gnuplot); a crash leaves its input
+# in build-fuzz/ and fails the target.
 FUZZ_SECONDS ?= 60
 fuzz: deps
 	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRB_FUZZ=ON -DRRB_BUILD_TESTS=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_problem
-	mkdir -p build-fuzz/corpus
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_problem fuzz_gnuplot
+	mkdir -p build-fuzz/corpus build-fuzz/corpus-gnuplot
 	cp problems/catalogue/*.json tests/bad_inputs/*.json build-fuzz/corpus/
 	for f in bench/suites/*.json tests/bad_suites/*.json; do cp $$f build-fuzz/corpus/suite-$$(basename $$f); done
-	cd build-fuzz && ./fuzz/fuzz_problem -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus
+	cp fuzz/gnuplot_seeds/* build-fuzz/corpus-gnuplot/
+	cd build-fuzz && ./fuzz/fuzz_problem -max_total_time=$$(( $(FUZZ_SECONDS) - $(FUZZ_SECONDS) / 4 )) \
+	  -print_final_stats=1 corpus
+	cd build-fuzz && ./fuzz/fuzz_gnuplot -max_total_time=$$(( $(FUZZ_SECONDS) / 4 )) -print_final_stats=1 corpus-gnuplot
 
 # Google Benchmark micro-benchmarks: the model's pieces, the floor and one step of every local method
 # on generated chains, then each method's ratio to the floor and the fitted exponents in n, then

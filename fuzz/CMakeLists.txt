@@ -1,5 +1,9 @@
 # libFuzzer targets (clang only): configure with -DRRB_FUZZ=ON and CXX=clang++ (make fuzz).
-add_executable(fuzz_problem fuzz_problem.cpp)
-target_link_libraries(fuzz_problem PRIVATE rrb_bench)
-target_compile_options(fuzz_problem PRIVATE -fsanitize=fuzzer)
-target_link_options(fuzz_problem PRIVATE -fsanitize=fuzzer)
+#   fuzz_problem: the problem and suite loaders and the method-spec parser
+#   fuzz_gnuplot: the strings that reach gnuplot scripts (quote, safe_name)
+foreach(target fuzz_problem fuzz_gnuplot)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE rrb_bench)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
