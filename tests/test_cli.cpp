@@ -2,7 +2,9 @@
 // input, and no results file created or changed by a failed run.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include "run_rrbench.hpp"
@@ -14,8 +16,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -192,6 +197,21 @@ TEST_F(Cli, SameRunTwiceGivesIdenticalResultsButTimings) {
   EXPECT_GE(with_events, 2);  // TMA's, on both problems
 }
 
+// The start search measures a local method's rollout; a whole-path method is refused before any run.
+TEST_F(Cli, OptimiseStartRefusesAWholePathMethod) {
+  const fs::path out = dir_ / "r.json";
+  const Output o = rrbench("run -m hs-pinv --optimise-start --start-method ipopt-inf-global --out " + out.string());
+  EXPECT_EQ(o.status, 2) << o.text;
+  // Before any work: the message is the whole output, not the tail of a progress line.
+  EXPECT_EQ(o.text.rfind("rrbench: command line: --start-method ipopt-inf-global: expected a local method", 0), 0u)
+      << o.text;
+  EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
+  EXPECT_FALSE(fs::exists(out));
+  // A local method is accepted, so the refusal is the method's kind, not the option.
+  const Output ok = rrbench("run -m hs-pinv --optimise-start --start-method hs-pinv --out " + out.string());
+  EXPECT_EQ(ok.status, 0) << ok.text;
+}
+
 TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
   const fs::path out = dir_ / "r.json";
   // hs-pinv on the long problem takes ~20 ms; the second run is long enough to interrupt.
@@ -223,6 +243,102 @@ TEST_F(Cli, InterruptKeepsEveryFinishedRun) {
   }
   for (const auto& r : j["runs"]) EXPECT_EQ(r["summary"]["steps"].get<int>() + 1, r["summary"]["nodes"].get<int>());
   EXPECT_TRUE(no_temporaries(dir_));
+}
+
+// Outputs are checked before any work: an output that is one of the inputs, and one another process
+// is writing (its lock taken on the resolved path, so a symlink to it is the same file), are refused
+// with exit 2 and left as they were, by every writer.
+TEST_F(Cli, OutputsThatAreInputsOrLockedAreRefused) {
+  const fs::path problem = dir_ / "p.json";
+  fs::copy_file(fs::path(RRB_SOURCE_DIR) / "problems" / "catalogue" / "paper-3r.json", problem);
+  const std::string before = slurp(problem);
+  const Output same = rrbench("run -m hs-pinv --problem-file " + problem.string() + " --out " + problem.string());
+  EXPECT_EQ(same.status, 2) << same.text;
+  EXPECT_NE(same.text.find("expected an output that is not one of the inputs"), std::string::npos) << same.text;
+  EXPECT_EQ(slurp(problem), before);
+
+  const fs::path out = dir_ / "r.json", link = dir_ / "link.json";
+  ASSERT_EQ(rrbench("run -m hs-pinv --out " + out.string()).status, 0);
+  const std::string results = slurp(out);
+  fs::copy_file(out, dir_ / "in.json");
+  fs::create_symlink(out, link);
+  const int fd = open((out.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);  // another writer's lock
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX), 0);
+  for (const std::string& args :
+       {"run -m hs-pinv --out " + link.string(), "gen chain --n 5 --out " + link.string(),
+        "merge " + (dir_ / "in.json").string() + " -o " + link.string(), "suite paper --out " + link.string()}) {
+    const Output o = rrbench(args);
+    EXPECT_EQ(o.status, 2) << args << ": " << o.text;
+    EXPECT_NE(o.text.find("one locked by another process"), std::string::npos) << args << ": " << o.text;
+    EXPECT_EQ(slurp(out), results) << args;
+  }
+  close(fd);
+}
+
+// Runs rrbench with `args` in a child (its output to `log`), sends `sig` after `delay_s`, and waits:
+// the exit status and the seconds from the signal to the exit.
+struct Signalled {
+  int status = -1;  // exit status, -1 when it did not exit normally
+  double seconds = 0.0;
+  std::string text;
+};
+Signalled signal_after(const std::string& args, int sig, double delay_s, const fs::path& log) {
+  const std::string cmd = "exec " + std::string(RRB_RRBENCH) + " " + args + " >" + log.string() + " 2>&1";
+  Signalled s;
+  const pid_t pid = fork();
+  if (pid < 0) return s;
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(pid, sig);
+  int w = 0;
+  waitpid(pid, &w, 0);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  s.status = WIFEXITED(w) ? WEXITSTATUS(w) : -1;
+  s.text = slurp(log);
+  return s;
+}
+
+// An interrupt abandons the run in flight promptly, whatever the method: a whole-path Ipopt solve
+// (stopped by its per-iteration callback, or by the command's backstop while MUMPS analyses the
+// system before the first iteration) and a local method repeated many times. The bound is a
+// liveness check, not a speed target: either would run on for a minute or more unstopped.
+TEST_F(Cli, InterruptAbandonsTheRunInFlightPromptly) {
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"run -p long-3r-circles -m ipopt-inf-global:nodes=20000", SIGINT},
+      {"run -p long-3r-circles -m ipopt-inf-local --repeat 50", SIGTERM}};
+  for (const auto& [args, sig] : cases) {
+    const fs::path out = dir_ / "r.json";
+    const Signalled s = signal_after(args + " --out " + out.string(), sig, 3.0, dir_ / "log.txt");
+    std::cout << args << ": exited " << s.seconds << " s after signal " << sig << "\n";
+    EXPECT_EQ(s.status, 130) << args << "\n" << s.text;
+    EXPECT_LT(s.seconds, 10.0) << args;
+    EXPECT_NE(s.text.find("interrupted: 0 of 1 runs finished"), std::string::npos) << args << "\n" << s.text;
+    EXPECT_FALSE(fs::exists(out)) << args;  // the run in flight is not a result
+    EXPECT_FALSE(fs::exists(out.string() + ".lock")) << args;
+    EXPECT_TRUE(no_temporaries(dir_));
+  }
+}
+
+// --time-limit bounds a whole-path solve too: the run is recorded time_limit, well before Ipopt would
+// have finished (a minute or more at this size).
+TEST_F(Cli, TimeLimitBoundsAWholePathSolve) {
+  const fs::path out = dir_ / "r.json";
+  const auto t0 = std::chrono::steady_clock::now();
+  const Output o =
+      rrbench("run -p long-3r-circles -m ipopt-inf-global:nodes=5000 --time-limit 2 --out " + out.string());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "ipopt-inf-global with --time-limit 2: " << seconds << " s in all\n";
+  ASSERT_EQ(o.status, 0) << o.text;
+  const auto j = nlohmann::json::parse(slurp(out));
+  ASSERT_EQ(j["runs"].size(), 1u);
+  EXPECT_EQ(j["runs"][0]["status"], "time_limit") << j["runs"][0].dump();
+  EXPECT_NE(j["runs"][0]["message"].get<std::string>().find("2 s"), std::string::npos) << j["runs"][0].dump();
+  EXPECT_LT(seconds, 20.0);
 }
 
 }  // namespace

@@ -24,8 +24,11 @@ class DampedPinv final : public LocalMethod {
   void reset(const Problem&) override {}
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
-    const Eigen::Matrix2d A = s.J * s.J.transpose() + options_.lambda * options_.lambda * Eigen::Matrix2d::Identity();
-    const Eigen::FullPivLU<Eigen::Matrix2d> lu(A);
+    // m x m with m = s.m <= 6 task rows (2 in the plane, 3 for an arm's tip point): fixed capacity.
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+    Small A = options_.lambda * options_.lambda * Small::Identity(s.m, s.m);
+    A.noalias() += s.J * s.J.transpose();
+    const Eigen::FullPivLU<Small> lu(A);
     if (!lu.isInvertible()) return StepResult::failure(Status::singular, "J J^T + lambda^2 I is singular");
     qdd = s.J.transpose() * lu.solve(s.b);
     tau = s.M * qdd + s.h;

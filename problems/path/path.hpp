@@ -35,6 +35,14 @@ class Path {
   // Values of piece k at t (t within that piece's span; at its ends the one-sided values).
   virtual PathPoint eval(double t, int piece) const = 0;
   PathPoint eval(double t) const { return eval(t, piece_at(t)); }
+  // The least and greatest distance |X(t)| from the origin over t in [a, b] (a <= b) and where they
+  // are, exact but for rounding: from the geometry of a line or circle (over the span of their time
+  // law), and for polynomials at the ends and at every real root of d|X|^2/dt (the first and last
+  // pieces extend past the path's ends as eval's do). Not finite when the path is not.
+  struct DistanceRange {
+    double least = 0.0, t_least = 0.0, greatest = 0.0, t_greatest = 0.0;
+  };
+  virtual DistanceRange distance_range(double a, double b) const = 0;
 
  protected:
   std::vector<double> breaks_;
@@ -52,6 +60,7 @@ class PiecewisePolynomialPath final : public Path {
   using Path::eval;
   int dim() const override { return dim_; }
   PathPoint eval(double t, int piece) const override;
+  DistanceRange distance_range(double a, double b) const override;
   const std::vector<Segment>& segments() const { return segments_; }
 
  private:
@@ -73,6 +82,7 @@ class StraightLinePath final : public Path {
   using Path::eval;
   int dim() const override { return static_cast<int>(start_.size()); }
   PathPoint eval(double t, int piece) const override;
+  DistanceRange distance_range(double a, double b) const override;
 
  private:
   PointVector start_, end_;
@@ -91,6 +101,7 @@ class CirclePath final : public Path {
   using Path::eval;
   int dim() const override { return static_cast<int>(centre_.size()); }
   PathPoint eval(double t, int piece) const override;
+  DistanceRange distance_range(double a, double b) const override;
 
  private:
   PointVector centre_, u_, v_;
