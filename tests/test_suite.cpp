@@ -231,9 +231,12 @@ TEST_F(SuiteTest, WholePathCellsOverTheirLimitAreTimeLimit) {
   const nlohmann::json runs = document_to_json(out.document)["runs"];
   for (const auto& r : runs) {
     EXPECT_EQ(r["status"], "time_limit") << r.dump();
-    EXPECT_EQ(r["message"].get<std::string>().find("killed"), std::string::npos) << r.dump();
     EXPECT_GE(r["wall_s"].get<double>(), 1.0) << r.dump();
   }
+  // The slow test method overruns by less than the grace, so it is never killed. Ipopt's set-up
+  // (one call that cannot be stopped) can itself outlast the grace on a slow or instrumented
+  // build (it did under AddressSanitizer), so whether its cell was killed is not asserted.
+  EXPECT_EQ(runs[0]["message"].get<std::string>().find("killed"), std::string::npos) << runs[0].dump();
   // The same slow method without a limit is ok: the status is the limit's doing.
   const nlohmann::json free = {{"name", "free"},
                                {"experiments", {{{"problems", {"paper-3r"}}, {"methods", {"test-slow-path"}}}}}};
