@@ -60,7 +60,8 @@ SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_long_3r_circles|install\.|SpatialVsKd
 # fuzz_problem, a quarter to the gnuplot strings, fuzz_gnuplot, a quarter to the URDF reader,
 # fuzz_urdf); a crash leaves its input in build-fuzz/ and fails the target. fuzz_urdf runs without
 # leak detection: Debian's urdfdom leaks the links of a document it rejects midway (cycles of
-# shared pointers inside urdf::parseURDF, found by this fuzzer), which is not ours to free.
+# shared pointers inside urdf::parseURDF, found by this fuzzer), which is not ours to free. Its
+# -timeout makes an input that hangs a failure in seconds (the fuzzer found one: a joint loop).
 FUZZ_SECONDS ?= 60
 fuzz: deps
 	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRB_FUZZ=ON -DRRB_BUILD_TESTS=OFF
@@ -72,8 +73,8 @@ fuzz: deps
 	cp problems/robots/*.urdf tests/bad_urdf/*.urdf build-fuzz/corpus-urdf/
 	cd build-fuzz && ./fuzz/fuzz_problem -max_total_time=$$(( $(FUZZ_SECONDS) / 2 )) -print_final_stats=1 corpus
 	cd build-fuzz && ./fuzz/fuzz_gnuplot -max_total_time=$$(( $(FUZZ_SECONDS) / 4 )) -print_final_stats=1 corpus-gnuplot
-	cd build-fuzz && ./fuzz/fuzz_urdf -detect_leaks=0 -max_total_time=$$(( $(FUZZ_SECONDS) / 4 )) \
-	  -print_final_stats=1 corpus-urdf
+	cd build-fuzz && ASAN_OPTIONS=detect_leaks=0 ./fuzz/fuzz_urdf -detect_leaks=0 -timeout=10 \
+	  -max_total_time=$$(( $(FUZZ_SECONDS) / 4 )) -print_final_stats=1 corpus-urdf
 
 # Google Benchmark micro-benchmarks: the model's pieces, the floor and one step of every local method
 # on generated chains, then each method's ratio to the floor and the fitted exponents in n, then

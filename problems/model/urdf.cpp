@@ -177,13 +177,22 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file, c
   if (!tip) throw InputError(file, "link " + tip_link, "the tip link in the model", "no such link");
 
   // The joints from the base to the tip, found by walking up from the tip.
+  // A walk longer than the model's joints has gone round a loop (a joint whose parent is below its
+  // child, which urdfdom lets through): refused, where it would otherwise never end.
   std::vector<const urdf::Joint*> path;
   for (const urdf::Link* l = tip.get(); l != base.get();) {
     if (!l->parent_joint)
       throw InputError(file, "link " + tip_link, "a link below link " + base_link,
                        "a link in another branch of the tree");
+    if (path.size() >= model->joints_.size())
+      throw InputError(file, "joint " + l->parent_joint->name, "a tree of links",
+                       "a loop of joints back to link " + l->name);
     path.insert(path.begin(), l->parent_joint.get());
-    l = model->getLink(l->parent_joint->parent_link_name).get();
+    const urdf::Link* parent = model->getLink(l->parent_joint->parent_link_name).get();
+    if (!parent)
+      throw InputError(file, "joint " + l->parent_joint->name, "a parent link in the model",
+                       "no link named " + l->parent_joint->parent_link_name);
+    l = parent;
   }
 
   SpatialChain c;
