@@ -154,11 +154,27 @@ std::string one_line(std::string s) {
   return s;
 }
 
+// urdfdom links hold their children by shared pointer: a joint loop (a link that is its own child,
+// which urdfdom accepts) makes a cycle that would never be freed. Clearing the child lists when the
+// model is dropped breaks any cycle, whether or not the document was refused.
+struct BreakLinkCycles {
+  const urdf::ModelInterfaceSharedPtr& model;
+  ~BreakLinkCycles() {
+    if (!model) return;
+    for (auto& [name, link] : model->links_) {
+      if (!link) continue;
+      link->child_links.clear();
+      link->child_joints.clear();
+    }
+  }
+};
+
 }  // namespace
 
 SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file, const std::string& base_link,
                               const std::string& tip_link, const Vector3d& tip_offset, const Vector3d& gravity) {
   urdf::ModelInterfaceSharedPtr model;
+  const BreakLinkCycles break_cycles{model};
   {
     Capture capture;
     model = urdf::parseURDF(xml);
