@@ -13,6 +13,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -22,6 +23,7 @@
 #include "bench/record/results_io.hpp"
 #include "bench/record/table.hpp"
 #include "bench/report/report.hpp"
+#include "bench/run/child_run.hpp"
 #include "bench/run/runner.hpp"
 #include "bench/run/start_optimiser.hpp"
 #include "bench/suite/suite_run.hpp"
@@ -136,9 +138,18 @@ int cmd_run(const RunArgs& a) {
       if (g_interrupted) break;
       std::cerr << "[" << runs.size() + 1 << "/" << total << "] " << p.name << " / " << spec.label << " ..."
                 << std::flush;
-      RunRecord run = execute_run(p, spec, ro, a.repeat);
+      // With a time limit, each run has a process of its own, killed if it overruns the limit by
+      // more than a grace (a whole-path solver inside one long call cannot stop itself).
+      std::optional<RunRecord> got;
+      if (a.time_limit > 0)
+        got = run_in_child([&] { return execute_run(p, spec, ro, a.repeat); },
+                           [&](Status s, const std::string& why) { return unmeasured_run(p, spec, a.repeat, s, why); },
+                           a.time_limit, kDefaultKillGraceFraction, &g_interrupted);
+      else
+        got = execute_run(p, spec, ro, a.repeat);
+      if (g_interrupted || !got || got->interrupted) break;  // the run in flight was cut short: not a result
+      RunRecord run = std::move(*got);
       run.start_optimisation = start_info[pi];
-      if (g_interrupted || run.interrupted) break;  // the run in flight was cut short: not a result
       std::cerr << " " << to_string(run.status) << "\n";
       // Written after every run, atomically: an interruption loses at most the run in flight.
       const std::lock_guard<std::mutex> hold(writing);

@@ -34,6 +34,7 @@ rrb_add_test(test_start test_start.cpp)
 rrb_add_test(test_generate test_generate.cpp)
 rrb_add_test(test_allocations test_allocations.cpp)
 rrb_add_test(test_suite test_suite.cpp)
+rrb_add_test(test_child_run test_child_run.cpp)
 rrb_add_test(test_record test_record.cpp)
 rrb_add_test(test_report test_report.cpp)
 find_package(PNG REQUIRED)  # the report test decodes the PNGs it checks

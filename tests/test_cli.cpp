@@ -310,7 +310,9 @@ Signalled signal_after(const std::string& args, int sig, double delay_s, const f
 TEST_F(Cli, InterruptAbandonsTheRunInFlightPromptly) {
   const std::vector<std::pair<std::string, int>> cases = {
       {"run -p long-3r-circles -m ipopt-inf-global:nodes=20000", SIGINT},
-      {"run -p long-3r-circles -m ipopt-inf-local --repeat 50", SIGTERM}};
+      {"run -p long-3r-circles -m ipopt-inf-local --repeat 50", SIGTERM},
+      // With a time limit the run has a process of its own, which the interrupt kills.
+      {"run -p long-3r-circles -m ipopt-inf-global:nodes=20000 --time-limit 600", SIGINT}};
   for (const auto& [args, sig] : cases) {
     const fs::path out = dir_ / "r.json";
     const Signalled s = signal_after(args + " --out " + out.string(), sig, 3.0, dir_ / "log.txt");
@@ -325,12 +327,14 @@ TEST_F(Cli, InterruptAbandonsTheRunInFlightPromptly) {
 }
 
 // --time-limit bounds a whole-path solve too: the run is recorded time_limit, well before Ipopt would
-// have finished (a minute or more at this size).
+// have finished (a minute or more at this size). At 20,000 nodes Ipopt's set-up alone, one call its
+// callback cannot stop, took 9 s against a 2 s limit in one process; in a child of its own the run
+// is killed 1 s after its limit. The bound is a liveness check, not a speed target.
 TEST_F(Cli, TimeLimitBoundsAWholePathSolve) {
   const fs::path out = dir_ / "r.json";
   const auto t0 = std::chrono::steady_clock::now();
   const Output o =
-      rrbench("run -p long-3r-circles -m ipopt-inf-global:nodes=5000 --time-limit 2 --out " + out.string());
+      rrbench("run -p long-3r-circles -m ipopt-inf-global:nodes=20000 --time-limit 2 --out " + out.string());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "ipopt-inf-global with --time-limit 2: " << seconds << " s in all\n";
   ASSERT_EQ(o.status, 0) << o.text;
@@ -338,7 +342,8 @@ TEST_F(Cli, TimeLimitBoundsAWholePathSolve) {
   ASSERT_EQ(j["runs"].size(), 1u);
   EXPECT_EQ(j["runs"][0]["status"], "time_limit") << j["runs"][0].dump();
   EXPECT_NE(j["runs"][0]["message"].get<std::string>().find("2 s"), std::string::npos) << j["runs"][0].dump();
-  EXPECT_LT(seconds, 20.0);
+  EXPECT_LT(seconds, 8.0);
+  EXPECT_TRUE(no_temporaries(dir_));
 }
 
 }  // namespace

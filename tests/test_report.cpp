@@ -192,7 +192,7 @@ class RealRuns : public ::testing::Test {
     for (const char* spec : {"hs-pinv", "tma", "tma:r=0.3", "weighted-pinv:w=1", "weighted-pinv:w=2"})
       runs.push_back(run_spec(p, spec, o));
     // A suite cell whose process died: identity and status only, no summary, no series.
-    RunRecord crashed = unmeasured(runs[1], Status::crash, "tma:r=0.4", "the cell's process was killed by signal 9");
+    RunRecord crashed = unmeasured(runs[1], Status::crash, "tma:r=0.4", "the run's process was killed by signal 9");
     crashed.options["r"] = 0.4;
     runs.push_back(crashed);
     dir_ = new fs::path(fresh_dir("real"));

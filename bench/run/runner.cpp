@@ -111,4 +111,22 @@ RunRecord execute_run(const Problem& p, const MethodSpec& spec, const RolloutOpt
   return first;
 }
 
+RunRecord unmeasured_run(const Problem& p, const MethodSpec& spec, int repeat, Status status,
+                         const std::string& message) {
+  RunRecord r;
+  r.problem = p.name;
+  r.problem_sha256 = p.sha256;
+  r.dof = p.robot.dof();
+  r.method = spec.method;
+  r.label = spec.label;
+  r.options = make_method(spec).options;
+  r.repeat = repeat;
+  r.program_version = program_version();
+  r.kind = RunKind::unknown;
+  r.status = status;
+  r.message = message;
+  r.measured = false;
+  return r;
+}
+
 }  // namespace rrb

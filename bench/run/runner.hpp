@@ -23,4 +23,9 @@ RunRecord run_local(const Problem& p, const MethodSpec& spec, const RolloutOptio
 // every repetition.
 RunRecord execute_run(const Problem& p, const MethodSpec& spec, const RolloutOptions& options, int repeat = 1);
 
+// The record of a run of `spec` on `p` that measured nothing (killed, crashed): who ran what, how it
+// ended and why.
+RunRecord unmeasured_run(const Problem& p, const MethodSpec& spec, int repeat, Status status,
+                         const std::string& message);
+
 }  // namespace rrb

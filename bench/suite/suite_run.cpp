@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +23,7 @@
 #include "bench/record/atomic_file.hpp"
 #include "bench/record/provenance.hpp"
 #include "bench/record/results_io.hpp"
+#include "bench/run/child_run.hpp"
 #include "bench/run/runner.hpp"
 #include "problems/io/json_input.hpp"
 
@@ -43,11 +43,6 @@ std::string clock_text(double s) {
   else
     std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
   return buf;
-}
-
-std::string signal_text(int sig) {
-  const char* abbrev = sigabbrev_np(sig);
-  return std::to_string(sig) + (abbrev ? std::string(" (SIG") + abbrev + ")" : "");
 }
 
 // The identity every run of a suite carries, whether it finished or not.
@@ -90,37 +85,15 @@ RunRecord failed_run(const Suite& suite, const SuiteCell& c, Status status, cons
   return r;
 }
 
-// The child: runs the cell and writes its JSON to `tmp`. Never returns.
-[[noreturn]] void run_cell_in_child(const Suite& suite, const SuiteCell& c, const std::string& tmp, pid_t parent) {
-  // The parent decides when a cell stops: interrupts reach it, and it kills us; if it dies, so do we
-  // (and if it died before we asked to be told, we are already an orphan: stop now).
-  std::signal(SIGINT, SIG_IGN);
-  std::signal(SIGTERM, SIG_IGN);
-  prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (getppid() != parent) std::_Exit(5);
-  int rc = 0;
-  try {
-    RolloutOptions ro;
-    ro.record_series = c.series;
-    ro.time_limit_s = c.time_limit_s > 0 ? c.time_limit_s / c.repeat : 0.0;
-    RunRecord run = execute_run(suite.problems[c.problem], c.spec, ro, c.repeat);
-    set_identity(run, cell_record(suite, c));
-    run.provenance = provenance();
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << run_to_json(run).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-    out.flush();
-    rc = out ? 0 : 3;
-  } catch (const std::exception& e) {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << run_to_json(failed_run(suite, c, Status::solver_error, std::string("exception: ") + e.what()))
-               .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-    rc = 4;
-  } catch (...) {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << run_to_json(failed_run(suite, c, Status::solver_error, "exception: an exception of unknown type")).dump();
-    rc = 4;
-  }
-  std::_Exit(rc);
+// The cell's work, done in its child process (bench/run/child_run.hpp).
+RunRecord run_cell(const Suite& suite, const SuiteCell& c) {
+  RolloutOptions ro;
+  ro.record_series = c.series;
+  ro.time_limit_s = c.time_limit_s > 0 ? c.time_limit_s / c.repeat : 0.0;
+  RunRecord run = execute_run(suite.problems[c.problem], c.spec, ro, c.repeat);
+  set_identity(run, cell_record(suite, c));
+  run.provenance = provenance();
+  return run;
 }
 
 struct Running {
@@ -136,29 +109,9 @@ std::string cell_name(const Suite& suite, const SuiteCell& c) {
 
 // What a finished child left: its run, or a failed run saying why.
 RunRecord collect(const Suite& suite, const Running& r, int wait_status) {
-  std::string text;
-  {
-    std::ifstream in(r.tmp, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
-  std::error_code ec;
-  fs::remove(r.tmp, ec);
-  if (WIFSIGNALED(wait_status))
-    return failed_run(suite, *r.cell, Status::crash,
-                      "the cell's process was killed by signal " + signal_text(WTERMSIG(wait_status)));
-  const int code = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if ((code == 0 || code == 4) && j.is_object()) {
-    try {
-      return run_from_json(JsonField(j, "the cell's result"));
-    } catch (const InputError& e) {
-      return failed_run(suite, *r.cell, Status::crash, std::string("the cell's result is malformed: ") + e.what());
-    }
-  }
-  return failed_run(suite, *r.cell, Status::crash,
-                    "the cell's process exited with status " + std::to_string(code) + " and left no result");
+  ChildResult c = collect_child_run(r.tmp, wait_status);
+  if (c.run) return std::move(*c.run);
+  return failed_run(suite, *r.cell, c.status, c.message);
 }
 
 nlohmann::json suite_header(const Suite& suite, const SuiteRunOptions& o) {
@@ -168,23 +121,6 @@ nlohmann::json suite_header(const Suite& suite, const SuiteRunOptions& o) {
           {"cells", suite.cells.size()},
           {"shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count)}};
 }
-
-// A private folder (mkdtemp) for the children's result files, removed with everything in it.
-struct CellFolder {
-  fs::path path;
-  CellFolder() {
-    std::string t = (fs::temp_directory_path() / "rrbench-cells-XXXXXX").string();
-    if (!mkdtemp(t.data()))
-      throw std::runtime_error("cannot create a temporary folder: " + std::string(std::strerror(errno)));
-    path = t;
-  }
-  ~CellFolder() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  CellFolder(const CellFolder&) = delete;
-  CellFolder& operator=(const CellFolder&) = delete;
-};
 
 }  // namespace
 
@@ -317,8 +253,7 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
   log.flush();
   // Children must stay waitable whatever the caller inherited.
   std::signal(SIGCHLD, SIG_DFL);
-  const CellFolder folder;
-  const pid_t self = getpid();
+  const PrivateFolder folder;
   // Kills and reaps what is still running: on an interrupt, and when the parent itself fails.
   auto abandon = [&] {
     for (Running& r : running) {
@@ -336,9 +271,8 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
         r.cell = plan.to_run[next++];
         r.tmp = (folder.path / ("cell-" + std::to_string(r.cell->index) + ".json")).string();
         r.start = Clock::now();
-        r.pid = fork();
-        if (r.pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-        if (r.pid == 0) run_cell_in_child(suite, *r.cell, r.tmp, self);
+        const SuiteCell& cell = *r.cell;
+        r.pid = start_child_run([&suite, &cell] { return run_cell(suite, cell); }, r.tmp);
         current = cell_name(suite, *r.cell);
         running.push_back(r);
         draw(true);
@@ -354,7 +288,7 @@ SuiteOutcome run_suite(const Suite& suite, const SuiteRunOptions& o) {
         } else if (w < 0) {
           finish(r, failed_run(suite, *r.cell, Status::crash,
                                std::string("lost the cell's process: waitpid: ") + std::strerror(errno)));
-        } else if (limit > 0 && seconds_since(r.start) > limit + std::max(1.0, o.kill_grace_fraction * limit)) {
+        } else if (limit > 0 && seconds_since(r.start) > kill_after_s(limit, o.kill_grace_fraction)) {
           kill(r.pid, SIGKILL);
           waitpid(r.pid, &st, 0);
           // It may have finished just before the kill: then its result stands.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench/record/run_record.hpp"
+#include "bench/run/child_run.hpp"
 #include "bench/suite/suite.hpp"
 
 namespace rrb {
@@ -23,7 +24,7 @@ struct SuiteRunOptions {
   // A cell longer than its limit is killed after this grace (s, at least 1 s): the limit itself is
   // given to the rollout or the whole-path method, which stops cleanly and reports what it measured
   // (and a whole-path solve that overruns it anyway is recorded time_limit).
-  double kill_grace_fraction = 0.1;
+  double kill_grace_fraction = kDefaultKillGraceFraction;
   const std::atomic<bool>* stop = nullptr;  // polled; when true, cells in flight are abandoned
   std::ostream* log = nullptr;              // progress and notes (default std::cerr)
 };
