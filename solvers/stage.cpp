@@ -25,12 +25,10 @@ void evaluate_stage(const Problem& p, double t, int piece, const Ref<const Vecto
   s.qd = qd;
   s.des = p.path->eval(t, piece);
   if (const PlanarChain* c = p.robot.planar()) {
-    Vector2d x;
-    jacobian(*c, q, *ws.planar, s.J, &x);
+    Vector2d x, Jdqd;
+    planar_stage(*c, q, qd, *ws.planar, x, s.J, Jdqd, s.M, s.h);
     s.x = x;
-    s.Jdqd = jacobian_dot_times_qd(*c, q, qd, *ws.planar);
-    mass_matrix(*c, q, *ws.planar, s.M);
-    bias_forces(*c, q, qd, *ws.planar, s.h);
+    s.Jdqd = Jdqd;
   } else {
     SpatialStage& st = *ws.spatial_stage;
     evaluate_stage(*p.robot.spatial(), q, qd, *ws.spatial, st);

@@ -495,6 +495,34 @@ TEST(PlanarChainDynamics, TwoLinkClosedForm) {
 // Inverse kinematics (problems/model/inverse_kinematics.hpp): each helper against the forward
 // kinematics it inverts.
 
+// The one-pass stage gives what the separate functions give (each checked above against an
+// independent reference), at states visited in turn, so that nothing carries over from the last.
+TEST(PlanarChainStage, OnePassEqualsTheSeparateFunctions) {
+  std::mt19937 rng(2601);
+  for (const auto& tc : test_chains()) {
+    SCOPED_TRACE(tc.name);
+    const PlanarChain& c = tc.chain;
+    const int n = c.dof();
+    ChainWorkspace ws(c), apart(c);
+    Matrix2Xd J(2, n);
+    MatrixXd M(n, n);
+    VectorXd h(n);
+    Vector2d x, Jdqd;
+    for (int s = 0; s < kStates; ++s) {
+      const VectorXd q = random_vector(rng, n, -kPi, kPi), qd = random_vector(rng, n, -2.0, 2.0);
+      rrb::planar_stage(c, q, qd, ws, x, J, Jdqd, M, h);
+      Vector2d x_apart;
+      Matrix2Xd J_apart(2, n);
+      rrb::jacobian(c, q, apart, J_apart, &x_apart);
+      EXPECT_EQ(x, x_apart);
+      EXPECT_EQ(J, J_apart);
+      EXPECT_EQ(Jdqd, rrb::jacobian_dot_times_qd(c, q, qd, apart));
+      EXPECT_EQ(M, mass_matrix(c, q, apart));
+      EXPECT_EQ(h, bias(c, q, qd, apart));
+    }
+  }
+}
+
 TEST(PlanarChainInverseKinematics, HelpersInvertTheForwardKinematics) {
   std::mt19937 rng(23);
   for (const auto& [name, c] : test_chains()) {

@@ -77,12 +77,13 @@ const Case& case_for(int n) {
 
 // ---- the model's pieces -----------------------------------------------------------------------
 
-enum class Piece { J, Jdqd, M, h, inverse_dynamics, stage, floor };
+enum class Piece { J, Jdqd, M, h, inverse_dynamics, four_calls, stage, floor };
 const std::vector<std::pair<Piece, std::string>> kPieces = {{Piece::J, "J"},
                                                             {Piece::Jdqd, "Jdot_qdot"},
                                                             {Piece::M, "M"},
                                                             {Piece::h, "h"},
                                                             {Piece::inverse_dynamics, "inverse_dynamics"},
+                                                            {Piece::four_calls, "J_Jdqd_M_h_apart"},
                                                             {Piece::stage, "evaluate_stage"},
                                                             {Piece::floor, "floor"}};
 
@@ -120,15 +121,22 @@ void bm_piece(benchmark::State& state, Piece piece, int n) {
         inverse_dynamics(robot, c.q, c.qd, c.qdd, ws, tau);
         benchmark::DoNotOptimize(tau.data());
         break;
+      case Piece::four_calls:  // the stage's model part as four calls, each with its own kinematics
+        jacobian(robot, c.q, ws, J, &x);
+        a = jacobian_dot_times_qd(robot, c.q, c.qd, ws);
+        mass_matrix(robot, c.q, ws, M);
+        bias_forces(robot, c.q, c.qd, ws, h);
+        benchmark::DoNotOptimize(M.data());
+        benchmark::DoNotOptimize(h.data());
+        benchmark::DoNotOptimize(J.data());
+        benchmark::DoNotOptimize(a);
+        break;
       case Piece::stage:
         evaluate_stage(c.p, c.t, c.piece, c.q, c.qd, stage_ws, s);
         benchmark::DoNotOptimize(s.M.data());
         break;
       case Piece::floor:
-        mass_matrix(robot, c.q, ws, M);
-        bias_forces(robot, c.q, c.qd, ws, h);
-        jacobian(robot, c.q, ws, J, &x);
-        a = jacobian_dot_times_qd(robot, c.q, c.qd, ws);
+        planar_stage(robot, c.q, c.qd, ws, x, J, a, M, h);
         llt.compute(M);
         benchmark::DoNotOptimize(llt.matrixLLT().data());
         benchmark::DoNotOptimize(h.data());
@@ -353,6 +361,12 @@ void print_summary(const Collector& col) {
     for (int n : kSizes) std::printf(" %10.1f", time("dyn", name, n));
     std::printf("\n");
   }
+
+  std::printf("\n== The stage's model part in one pass (evaluate_stage) against four calls (J, J_dot q_dot, M, h\n"
+              "   each with its own kinematics), CPU ns per call and the ratio ==\n");
+  for (int n : kSizes)
+    std::printf("  n = %2d  one pass %8.1f  four calls %8.1f  ratio %5.2f\n", n, time("dyn", "evaluate_stage", n),
+                time("dyn", "J_Jdqd_M_h_apart", n), time("dyn", "evaluate_stage", n) / time("dyn", "J_Jdqd_M_h_apart", n));
 
   const double floor3 = time("dyn", "floor", 3);
   std::printf("\n== Methods at n = 3 against the floor (M, h, J, J_dot q_dot and the LLT of M: %.1f ns) ==\n", floor3);

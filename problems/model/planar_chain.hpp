@@ -40,13 +40,13 @@ struct PlanarChain {
 struct ChainWorkspace {
   explicit ChainWorkspace(const PlanarChain& chain);
   VectorXd phi, omega, alpha;                          // absolute angle, rate and acceleration of each link (n)
+  Matrix2Xd u;                                         // unit vector along each link, (cos phi_i, sin phi_i) (2 x n)
   Matrix2Xd p;                                         // joint positions (2 x n+1), column n is the end effector
   Matrix2Xd acc_joint;                                 // joint accelerations (2 x n+1)
   Matrix2Xd force;                                     // force from link i-1 on link i (2 x n+1), column n is zero
   VectorXd moment;                                     // moment from link i-1 on link i (n+1)
   Eigen::Matrix<double, 3, Eigen::Dynamic> spatial_s;  // joint motion subspaces (3 x n)
   std::vector<Eigen::Matrix3d> composite;              // composite inertias about the origin
-  VectorXd zero;                                       // n zeros: q_ddot of the bias forces
 };
 
 // End-effector position X = f(q).
@@ -71,6 +71,12 @@ void inverse_dynamics(const PlanarChain& c, const Ref<const VectorXd>& q, const 
 // h(q, q_dot) (n): Coriolis, centrifugal and gravity terms (Newton-Euler with q_ddot = 0).
 void bias_forces(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd, ChainWorkspace& ws,
                  Ref<VectorXd> h);
+
+// Everything a control stage needs from one kinematics pass (each link angle's sine and cosine
+// computed once): the tip x, J, J_dot q_dot, M and h, equal to what the functions above give.
+void planar_stage(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                  ChainWorkspace& ws, Vector2d& x, Ref<Matrix2Xd> J, Vector2d& Jdqd, Ref<MatrixXd> M,
+                  Ref<VectorXd> h);
 
 // Kinetic and potential energy (for invariants in tests and diagnostics).
 double kinetic_energy(const PlanarChain& c, const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
