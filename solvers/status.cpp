@@ -16,6 +16,8 @@ std::string_view to_string(Status s) {
       return "infeasible";
     case Status::solver_error:
       return "solver_error";
+    case Status::diverged:
+      return "diverged";
     case Status::time_limit:
       return "time_limit";
     case Status::crash:
@@ -25,8 +27,8 @@ std::string_view to_string(Status s) {
 }
 
 namespace {
-constexpr Status kAll[] = {Status::ok,           Status::not_converged, Status::singular, Status::infeasible,
-                           Status::solver_error, Status::time_limit,    Status::crash};
+constexpr Status kAll[] = {Status::ok,           Status::not_converged, Status::singular,   Status::infeasible,
+                           Status::solver_error, Status::diverged,      Status::time_limit, Status::crash};
 }
 
 std::optional<Status> status_from_string(std::string_view name) {

@@ -15,7 +15,10 @@ enum class Status {
   not_converged,  // an iterative loop (e.g. TMA's modification loop) hit its bound
   singular,       // a linear system was singular to the method's threshold (kinematic or dynamic)
   infeasible,     // the method's constraints cannot be met at this state
-  solver_error,   // an optimiser failed, or a step produced a non-finite value
+  solver_error,   // a backend failed: an optimiser's error, or a method returned a non-finite value
+  diverged,       // the run blew up: its torques passed the rollout's divergence guard, or its state
+                  // ran away (the model overflowed, or q, q_dot became non-finite): a method's
+                  // instability, a result and not a fault
   time_limit,     // the run's wall-clock limit was reached
   crash           // the run's process died (a signal, or it exited without a result): a suite cell
 };

@@ -272,6 +272,31 @@ TEST_F(Record, SchemaVersionTwoStillReads) {
   expect_same(expected, read_results_file(merged, true).runs[0]);
 }
 
+TEST(RecordJson, DivergedIsAStatusApartFromSolverError) {
+  EXPECT_EQ(to_string(Status::diverged), "diverged");
+  EXPECT_EQ(status_from_string("diverged"), Status::diverged);
+  EXPECT_NE(Status::diverged, Status::solver_error);
+  EXPECT_NE(status_names().find("diverged"), std::string::npos);
+  RunRecord r = full_record();
+  r.status = Status::diverged;
+  r.message = "t = 0.2 s: the torques diverged";
+  const nlohmann::json j = run_to_json(r);
+  EXPECT_EQ(j["status"], "diverged");
+  expect_same(r, run_from_json(JsonField(j, "mem")));
+  // Every status reads back as itself, in the current schema and in older ones.
+  for (const char* name :
+       {"ok", "not_converged", "singular", "infeasible", "solver_error", "diverged", "time_limit", "crash"})
+    for (int version = kOldestSchemaVersion; version <= kSchemaVersion; ++version) {
+      nlohmann::json k = j;
+      k["status"] = name;
+      if (version < 2) {
+        k["solver"] = k["method"];
+        k.erase("method");
+      }
+      EXPECT_EQ(to_string(run_from_json(JsonField(k, "mem"), version).status), name) << "version " << version;
+    }
+}
+
 TEST(RecordJson, RefusalsNameTheField) {
   const nlohmann::json good = run_to_json(full_record());
   const std::vector<std::pair<std::string, nlohmann::json>> bad = {

@@ -232,7 +232,7 @@ TEST_F(RealRuns, CrashedRunIsAFailureInTheTables) {
   const auto across = table_after(*md_, "## Across problems");
   ASSERT_TRUE(across.count("tma:r=0.4"));
   EXPECT_EQ(across.at("tma:r=0.4")[3], "0%");
-  EXPECT_EQ(across.at("tma:r=0.4")[9], "1");  // counted at the penalty
+  EXPECT_EQ(across.at("tma:r=0.4")[11], "1");  // counted at the penalty
   EXPECT_EQ(across.at("tma")[3], "100%");
 }
 
@@ -371,14 +371,14 @@ TEST_F(SyntheticSet, ShiftedGeometricMeanWithPenalties) {
   for (const char* label : {"A", "B", "C"}) {
     SCOPED_TRACE(label);
     ASSERT_TRUE(table.count(label));
-    EXPECT_NEAR(std::stod(table.at(label)[7]), sgm[label], 5e-4 * sgm[label]);
-    EXPECT_NEAR(std::stod(table.at(label)[8]), sgm[label] / fastest, 5e-3 * sgm[label] / fastest);
+    EXPECT_NEAR(std::stod(table.at(label)[9]), sgm[label], 5e-4 * sgm[label]);
+    EXPECT_NEAR(std::stod(table.at(label)[10]), sgm[label] / fastest, 5e-3 * sgm[label] / fastest);
   }
-  EXPECT_EQ(table.at("B")[9], "1");
-  EXPECT_EQ(table.at("C")[9], "1");
+  EXPECT_EQ(table.at("B")[11], "1");
+  EXPECT_EQ(table.at("C")[11], "1");
   EXPECT_EQ(table.at("A")[3], "100%");
   EXPECT_EQ(table.at("C")[3], "67%");
-  EXPECT_EQ(table.at("C")[5], "2");  // peak over the ok runs
+  EXPECT_EQ(table.at("C")[7], "2");  // peak over the ok runs
 }
 
 // rho_s(tau) = |{p : m_ps <= tau min_s' m_ps'}| / |P|, failures never within any tau.
@@ -446,7 +446,7 @@ TEST(Report, ScalingCountsRunsThatEndedEarly) {
     runs.push_back(r);
   };
   add(3, Status::ok, 1000, 3.0);
-  add(6, Status::solver_error, 400, 12.0);  // diverged after 400 steps: counts
+  add(6, Status::diverged, 400, 12.0);  // diverged after 400 steps: counts
   add(12, Status::ok, 1000, 48.0);
   add(24, Status::singular, 2, 1e6);  // two steps: too few to count
   add(24, Status::ok, 100, 1e6, RunKind::whole_path);
@@ -457,6 +457,36 @@ TEST(Report, ScalingCountsRunsThatEndedEarly) {
   EXPECT_EQ(table.at("D")[1], "3");                     // n = 3, 6, 12
   EXPECT_NEAR(std::stod(table.at("D")[2]), 2.0, 1e-6);  // t = n^2 / 3 exactly
   EXPECT_EQ(table.at("D")[5], "1");
+  remove_unless_kept(dir);
+}
+
+// A method's blow-up (diverged) and a backend's fault (solver_error) are counted apart, in the
+// overview's statuses and in the across-problems table.
+TEST(Report, DivergedAndSolverErrorAreCountedApart) {
+  std::vector<RunRecord> runs;
+  const Status statuses[] = {Status::ok, Status::diverged, Status::diverged, Status::solver_error, Status::singular};
+  for (std::size_t i = 0; i < std::size(statuses); ++i) {
+    RunRecord r = synthetic_record(std::string("d").append(std::to_string(i)), 3, "E", statuses[i]);
+    r.summary.steps = statuses[i] == Status::ok ? 100 : 10;
+    r.summary.time_per_step.median_us = r.summary.time_per_step.p95_us = 1.0;
+    runs.push_back(r);
+  }
+  RunRecord other = synthetic_record("d0", 3, "F", Status::solver_error);
+  other.summary.steps = 3;
+  runs.push_back(other);
+  const fs::path dir = fresh_dir("diverged");
+  write_report(new_document(std::move(runs)), "diverged.json", dir.string());
+  const std::string md = read(dir / "index.md");
+  EXPECT_NE(md.find(" diverged 2;"), std::string::npos) << md.substr(0, 2000);
+  EXPECT_NE(md.find(" solver_error 2;"), std::string::npos) << md.substr(0, 2000);
+  const auto table = table_after(md, "## Across problems");
+  ASSERT_TRUE(table.count("E") && table.count("F"));
+  EXPECT_EQ(table.at("E")[1], "5");
+  EXPECT_EQ(table.at("E")[2], "1");
+  EXPECT_EQ(table.at("E")[4], "2");  // diverged
+  EXPECT_EQ(table.at("E")[5], "1");  // solver error
+  EXPECT_EQ(table.at("F")[4], "0");
+  EXPECT_EQ(table.at("F")[5], "1");
   remove_unless_kept(dir);
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "bench/record/results_io.hpp"
@@ -96,11 +97,12 @@ TEST(Rollout, StretchedArmIsSingularWithTimeAndFiniteResults) {
   EXPECT_EQ(run_to_json(d).dump().find("null"), std::string::npos) << d.message;
 }
 
-// A method that counts its calls and can be told to return NaN.
+// A method that counts its calls and can be told to return NaN, or the largest finite q_ddot (its
+// torques left as they are): RK4 then takes q_dot past the largest double.
 class Probe final : public LocalMethod {
  public:
   int begins = 0, evaluations = 0;
-  int nan_at_evaluation = -1;
+  int nan_at_evaluation = -1, huge_at_evaluation = -1;
   void reset(const Problem&) override {}
   StepResult begin_step(const StageData&, EventLog&) override {
     ++begins;
@@ -110,7 +112,9 @@ class Probe final : public LocalMethod {
     const Eigen::Matrix2d A = s.J * s.J.transpose();
     qdd = s.J.transpose() * (A.inverse() * s.b);
     tau = s.M * qdd + s.h;
-    if (evaluations++ == nan_at_evaluation) qdd[0] = std::nan("");
+    if (evaluations == nan_at_evaluation) qdd[0] = std::nan("");
+    if (evaluations == huge_at_evaluation) qdd.setConstant(std::numeric_limits<double>::max());
+    ++evaluations;
     return {};
   }
 };
@@ -133,6 +137,57 @@ TEST(Rollout, NonFiniteOutputIsASolverError) {
   EXPECT_EQ(r.summary.steps, 10);
   EXPECT_EQ(probe.evaluations, 42);  // nothing runs after the failure, not even the end node
   EXPECT_TRUE(std::isfinite(r.summary.eps_mean));
+}
+
+// A run whose state runs away (here q_dot ~ 1e305 after a huge q_ddot) has diverged: the model
+// overflows at the next stage, which is not handed to the method, and the run is not a solver error.
+TEST(Rollout, RunawayStateIsDivergedNotASolverError) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  Probe probe;
+  probe.huge_at_evaluation = 41;  // the second stage of step 10 (from 0): finite, but q_dot runs away
+  const RunRecord r = rollout(p, probe, {});
+  EXPECT_EQ(r.status, Status::diverged) << r.message;
+  EXPECT_NE(r.message.find("t = 0.0105 s: the model became non-finite"), std::string::npos) << r.message;
+  EXPECT_EQ(r.summary.steps, 10);
+  EXPECT_EQ(r.summary.nodes, 11);    // the nodes of steps 0 to 10, none after the state ran away
+  EXPECT_EQ(probe.evaluations, 42);  // step 10's first two stages: the third's model overflowed
+  EXPECT_EQ(run_to_json(r).dump().find("null"), std::string::npos) << "a NaN reached the results";
+}
+
+// The guard stops a run at the first node whose peak |tau'| passes divergence_limit, without
+// recording it: against the first such node of the same run without the guard.
+TEST(Rollout, TorquesPastTheGuardAreDiverged) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  RolloutOptions free_run;
+  free_run.record_series = true;
+  const RunRecord full = run(p, "hs-pinv", free_run);
+  ASSERT_EQ(full.status, Status::ok) << full.message;
+  const double limit = 0.5 * (full.series.tau_norm.col(0).cwiseAbs().maxCoeff() + full.summary.tau_norm_peak);
+  Eigen::Index first_past = -1;
+  for (Eigen::Index k = 0; k < full.series.tau_norm.cols() && first_past < 0; ++k)
+    if (full.series.tau_norm.col(k).cwiseAbs().maxCoeff() > limit) first_past = k;
+  ASSERT_GT(first_past, 0) << "the limit lies between the start's peak and the run's";
+  ASSERT_LT(first_past, full.series.tau_norm.cols() - 1) << "the end node is measured without a guard";
+
+  RolloutOptions guarded = free_run;
+  guarded.divergence_limit = limit;
+  const RunRecord r = run(p, "hs-pinv", guarded);
+  EXPECT_EQ(r.status, Status::diverged) << r.message;
+  EXPECT_NE(r.message.find("the torques diverged"), std::string::npos) << r.message;
+  EXPECT_EQ(r.summary.nodes, first_past);
+  EXPECT_EQ(r.summary.steps, first_past);
+  EXPECT_LE(r.summary.tau_norm_peak, limit);
+}
+
+// A method known to be unstable on the arms (weighted-pinv's equal-load rows on a 3-row task): its
+// run ends as diverged, a result of the method, not as a backend's solver_error.
+TEST(Rollout, WeightedPinvDivergesOnTheArms) {
+  for (const char* name : {"panda-line", "iiwa-line"}) {
+    const Problem p = load_catalogue_problem(name);
+    const RunRecord r = run(p, "weighted-pinv");
+    EXPECT_EQ(r.status, Status::diverged) << name << ": " << r.message;
+    EXPECT_LT(r.summary.steps, static_cast<int>(rollout_nodes(p).size()) - 1) << name;
+  }
 }
 
 TEST(Rollout, TimeLimitStopsTheRun) {

@@ -22,7 +22,8 @@ namespace rrb {
 
 // 2: "method" for what ran (1: "solver"); series in a folder beside the file (1: inline).
 // 3: events in a folder beside the file too (1, 2: inline).
-inline constexpr int kSchemaVersion = 3;
+// 4: the status "diverged" (filed as solver_error before).
+inline constexpr int kSchemaVersion = 4;
 inline constexpr int kOldestSchemaVersion = 1;
 
 // One run as JSON, with the series and events the record holds (a run passed between processes

@@ -164,9 +164,11 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
   auto& md = rep.md;
   md << "## Across problems\n\n"
      << "One row per method as labelled in the runs (the first run of each method on each problem). Success: status "
-        "`ok`. Mean beta (mean over the ok runs of each run's mean beta), peak abs(tau') and max path error (largest "
-        "over the ok runs) use ok runs only. Time per step: the shifted geometric mean exp(mean(ln(t + s))) - s of "
-        "the runs' median times per step, shift s = "
+        "`ok`. Diverged: runs the rollout stopped because they blew up (status `diverged`: the torques passed the "
+        "divergence guard or the state ran away), a result of the method; solver error: runs a backend "
+        "failed in (status `solver_error`), a fault. Mean beta (mean over the ok runs of each run's mean beta), peak "
+        "abs(tau') and max path error (largest over the ok runs) use ok runs only. Time per step: the shifted "
+        "geometric mean exp(mean(ln(t + s))) - s of the runs' median times per step, shift s = "
      << format_cell(kTimeShiftUs)
      << " us, over the problems each method ran on, with every failure counted at a penalty: "
      << "its time limit spread over a full run (limit / repeat / steps of an ok run of the same kind on that problem) "
@@ -190,12 +192,15 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
   double fastest = kInf;
   for (const auto& [label, v] : sgm)
     if (std::isfinite(v)) fastest = std::min(fastest, v);
-  md << "| method | problems | ok | success | mean beta | peak abs(tau') | max path err (m) | time/step SGM (us) "
-        "| x fastest | failures at penalty |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << "| method | problems | ok | success | diverged | solver error | mean beta | peak abs(tau') | max path err (m) "
+        "| time/step SGM (us) | x fastest | failures at penalty |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [label, by_problem] : table) {
-    int ok = 0, beta_n = 0;
+    int ok = 0, beta_n = 0, diverged = 0, faults = 0;
     double beta_sum = 0, peak = kNaN, err = kNaN;
     for (const auto& [key, r] : by_problem) {
+      diverged += r->record->status == Status::diverged ? 1 : 0;
+      faults += r->record->status == Status::solver_error ? 1 : 0;
       if (!r->ok) continue;
       ++ok;
       if (std::isfinite(r->beta_mean)) {
@@ -208,9 +213,10 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
     }
     const double n = static_cast<double>(by_problem.size());
     md << "| " << cell_text(label) << " | " << by_problem.size() << " | " << ok << " | "
-       << format_fixed(100.0 * ok / n, 0) << "% | " << format_cell(beta_n ? beta_sum / beta_n : kNaN) << " | "
-       << format_cell(peak) << " | " << format_cell(err, 3) << " | " << format_cell(sgm[label]) << " | "
-       << format_cell(sgm[label] / fastest, 3) << " | " << penalised[label] << " |\n";
+       << format_fixed(100.0 * ok / n, 0) << "% | " << diverged << " | " << faults << " | "
+       << format_cell(beta_n ? beta_sum / beta_n : kNaN) << " | " << format_cell(peak) << " | " << format_cell(err, 3)
+       << " | " << format_cell(sgm[label]) << " | " << format_cell(sgm[label] / fastest, 3) << " | " << penalised[label]
+       << " |\n";
   }
   md << "\n";
   if (!all_comparable)

@@ -175,7 +175,12 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     const auto t0 = Clock::now();
     evaluate_stage(p, t, piece, qq, qqd, ws, s);
     StepResult r;
-    if (first) r = method.begin_step(s, rec.events);
+    // A stage state so large that the model overflows (h and J_dot q_dot grow as q_dot^2) has run
+    // away: the method is not asked, and the run has diverged.
+    if (!(finite(s.h) && finite(s.b)))
+      r = StepResult::failure(Status::diverged,
+                              "the model became non-finite at the state reached: the integration diverged");
+    if (first && r.ok()) r = method.begin_step(s, rec.events);
     if (r.ok()) r = method.evaluate(s, acc, torque);
     method_us += micros(Clock::now() - t0);
     if (r.ok() && !(finite(acc) && finite(torque)))
@@ -195,8 +200,8 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     if (!ok) break;
     if (const double peak = meter.peak(tau); peak > options.divergence_limit) {
       // The diverged node is not recorded: the summary describes the run up to it.
-      fail(StepResult::failure(Status::solver_error, "the torques diverged: max |tau'| = " + format_number(peak) +
-                                                         " > " + format_number(options.divergence_limit)),
+      fail(StepResult::failure(Status::diverged, "the torques diverged: max |tau'| = " + format_number(peak) + " > " +
+                                                     format_number(options.divergence_limit)),
            t0);
       ok = false;
       break;
@@ -219,7 +224,7 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     q += h * qd + (h * h / 6.0) * (a1 + a2 + a3);
     qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
     if (!(finite(q) && finite(qd))) {
-      fail(StepResult::failure(Status::solver_error, "the state became non-finite: the integration diverged"),
+      fail(StepResult::failure(Status::diverged, "the state became non-finite: the integration diverged"),
            nodes[k + 1]);
       ok = false;
       break;

@@ -18,7 +18,8 @@ struct RolloutOptions {
   bool record_series = false;  // keep q, qd, qdd, tau, ... at every node
   double time_limit_s = 0.0;   // wall-clock limit of the rollout; 0 means none
   // A run whose peak |tau'| exceeds this has diverged (an unstable self-motion, a near-singular
-  // system): it stops with status solver_error rather than carry torques of 1e100 to the results.
+  // system): it stops with status diverged rather than carry torques of 1e100 to the results. So
+  // does a run whose state runs away (the model overflows at a stage, or q, q_dot become non-finite).
   double divergence_limit = 1e6;
   // Polled once a step; when it reads true the rollout stops (RunRecord::interrupted).
   const std::atomic<bool>* stop = nullptr;
