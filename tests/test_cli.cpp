@@ -73,8 +73,9 @@ TEST_F(Cli, RunWritesTheResultsSchema) {
     EXPECT_TRUE(r.contains(k)) << k;
   EXPECT_FALSE(r.contains("series")) << "series go beside the results file, not into it";
   EXPECT_EQ(r["options"]["min_rcond"], 1e-3);  // defaults recorded
-  for (const char* k : {"eps_mean", "eps_max", "beta_mean", "beta_max", "tau_norm_peak", "path_error_max",
-                        "path_error_rms", "steps", "limit_violations", "time_per_step_us", "time_total_s"})
+  for (const char* k :
+       {"eps_mean", "eps_max", "beta_mean", "beta_max", "tau_norm_peak", "path_error_max", "path_error_rms", "steps",
+        "limit_violations", "joint_limit_nodes", "joint_limit_excursion_max", "time_per_step_us", "time_total_s"})
     EXPECT_TRUE(r["summary"].contains(k)) << k;
   for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(r["summary"]["time_per_step_us"].contains(k));
   const auto nodes = r["summary"]["nodes"].get<std::size_t>();

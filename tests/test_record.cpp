@@ -1,8 +1,9 @@
 // The results format (bench/record/): every field of a RunRecord survives writing and reading back,
-// series and events go beside the results file and come back, schema version 1 and 2 files still
+// series and events go beside the results file and come back, schema version 1, 2 and 3 files still
 // read, and what the reader refuses it refuses naming the file and the field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -30,7 +31,7 @@ RunRecord full_record() {
   r.repeat = 4;
   r.status = Status::not_converged;
   r.message = "t = 0.1 s: why";
-  r.summary = {0.1, 0.2, 0.3, 0.4, 0.5, 1e-9, 2e-10, 11, 12, 2, {1.5, 2.5, 3.5}, 0.25, 0.01, 0.02, 0.03};
+  r.summary = {0.1, 0.2, 0.3, 0.4, 0.5, 1e-9, 2e-10, 11, 12, 2, 5, 0.125, {1.5, 2.5, 3.5}, 0.25, 0.01, 0.02, 0.03};
   r.counters = {{"modifications", 3}, {"init", "hs-pinv"}};
   r.events = {{0.05, "plan", {{"pairs", {{0, 1}}}}}, {0.07, "modification", {{"converged", false}}}};
   r.start_optimisation = {{"objective", "beta0"}, {"value_chosen", 0.16}};
@@ -80,6 +81,7 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
                       {s.tau_norm_peak, t.tau_norm_peak},
                       {s.path_error_max, t.path_error_max},
                       {s.path_error_rms, t.path_error_rms},
+                      {s.joint_limit_excursion_max, t.joint_limit_excursion_max},
                       {s.time_per_step.median_us, t.time_per_step.median_us},
                       {s.time_per_step.p95_us, t.time_per_step.p95_us},
                       {s.time_per_step.max_us, t.time_per_step.max_us},
@@ -91,6 +93,7 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(s.steps, t.steps);
   EXPECT_EQ(s.nodes, t.nodes);
   EXPECT_EQ(s.limit_violations, t.limit_violations);
+  EXPECT_EQ(s.joint_limit_nodes, t.joint_limit_nodes);
   EXPECT_EQ(a.counters, b.counters);
   ASSERT_EQ(a.events.size(), b.events.size());
   for (std::size_t i = 0; i < a.events.size(); ++i) {
@@ -216,11 +219,25 @@ TEST_F(Record, ARealRunRoundTripsThroughAFileWithItsDetailBeside) {
   EXPECT_EQ(bare.events_id, r.events_id);
 }
 
+// A record as a file before version 4 holds it, and its JSON: no joint-range measures (read as 0).
+RunRecord record_before_schema_4() {
+  RunRecord r = full_record();
+  r.summary.joint_limit_nodes = 0;
+  r.summary.joint_limit_excursion_max = 0.0;
+  return r;
+}
+
+void drop_joint_ranges(nlohmann::json& run) {
+  run["summary"].erase("joint_limit_nodes");
+  run["summary"].erase("joint_limit_excursion_max");
+}
+
 TEST_F(Record, SchemaVersionOneStillReads) {
   // Version 1: "solver" for the method, series inline.
-  RunRecord r = full_record();
+  RunRecord r = record_before_schema_4();
   r.series = small_series(3, 4);
   nlohmann::json run = run_to_json(r);
+  drop_joint_ranges(run);
   run["solver"] = run["method"];
   run.erase("method");
   const nlohmann::json doc = {{"schema_version", 1}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
@@ -241,7 +258,7 @@ TEST_F(Record, SchemaVersionOneStillReads) {
 
 TEST_F(Record, SchemaVersionTwoStillReads) {
   // Version 2: events inline, series beside the file.
-  RunRecord r = full_record();
+  RunRecord r = record_before_schema_4();
   r.series = small_series(3, 4);
   const std::string file = (dir_ / "v2.json").string();
   RunRecord stored = r;
@@ -251,6 +268,7 @@ TEST_F(Record, SchemaVersionTwoStillReads) {
   ASSERT_FALSE(stored.series_id.empty());
   ASSERT_TRUE(stored.events_id.empty());
   nlohmann::json run = run_to_json(stored);
+  drop_joint_ranges(run);
   run["events"] = events_to_json(events);
   const nlohmann::json doc = {{"schema_version", 2}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
   std::ofstream(file) << doc.dump();
@@ -270,6 +288,30 @@ TEST_F(Record, SchemaVersionTwoStillReads) {
   EXPECT_FALSE(back["runs"][0].contains("events"));
   expected.events_id = stored.series_id;  // the same id names both
   expect_same(expected, read_results_file(merged, true).runs[0]);
+}
+
+TEST_F(Record, SchemaVersionThreeStillReads) {
+  // Version 3: no joint-range measures in the summary (they read as 0); everything else as in 4.
+  const RunRecord r = full_record();
+  nlohmann::json run = run_to_json(r);
+  ASSERT_TRUE(run["summary"].contains("joint_limit_nodes"));
+  drop_joint_ranges(run);
+  const nlohmann::json doc = {{"schema_version", 3}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
+  const std::string file = (dir_ / "v3.json").string();
+  std::ofstream(file) << doc.dump();
+  const ResultsDocument d = read_results_file(file);
+  EXPECT_EQ(d.schema_version, 3);
+  ASSERT_EQ(d.runs.size(), 1u);
+  expect_same(record_before_schema_4(), d.runs[0]);
+  // Version 4 requires them.
+  nlohmann::json v4 = doc;
+  v4["schema_version"] = 4;
+  try {
+    document_from_json(v4, "v4.json");
+    ADD_FAILURE() << "a version-4 summary without joint_limit_nodes was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/runs/0/summary/joint_limit_nodes") << e.what();
+  }
 }
 
 TEST(RecordJson, DivergedIsAStatusApartFromSolverError) {
@@ -300,9 +342,17 @@ TEST(RecordJson, DivergedIsAStatusApartFromSolverError) {
 TEST(RecordJson, RefusalsNameTheField) {
   const nlohmann::json good = run_to_json(full_record());
   const std::vector<std::pair<std::string, nlohmann::json>> bad = {
-      {"/method", nullptr},   {"/status", "finished"}, {"/cell/key", "0123"},  {"/series_id", "../../etc/passwd"},
-      {"/events_id", "../x"}, {"/events", "plan"},     {"/summary/steps", -1}, {"/options", "r=0.3"},
+      {"/method", nullptr},
+      {"/status", "finished"},
+      {"/cell/key", "0123"},
+      {"/series_id", "../../etc/passwd"},
+      {"/events_id", "../x"},
+      {"/events", "plan"},
+      {"/summary/steps", -1},
+      {"/options", "r=0.3"},
       {"/kind", "remote"},
+      {"/summary/joint_limit_nodes", -1},
+      {"/summary/joint_limit_excursion_max", -0.5},
   };
   for (const auto& [pointer, value] : bad) {
     nlohmann::json j = good;
@@ -326,6 +376,43 @@ TEST(RecordCsv, FieldsWithCommasQuotesAndNewlinesAreQuoted) {
   r.message = "a, \"quoted\"\nmessage";
   const std::string csv = runs_csv({r}, nlohmann::json::object());
   EXPECT_NE(csv.find(csv_field(r.message)), std::string::npos);
+}
+
+// The joint-range measures are columns of their own, beside the torque-limit count; a run that
+// measured nothing leaves every summary column empty and the row as long as the header.
+TEST(RecordCsv, JointRangeColumns) {
+  RunRecord r = full_record();
+  r.options = nlohmann::json::object();
+  r.message = "m";
+  RunRecord none = r;
+  none.measured = false;
+  none.summary = RunSummary{};
+  const std::string csv = runs_csv({r, none}, nlohmann::json::object());
+  std::istringstream in(csv);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  const auto& h = rows[0];
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return static_cast<std::size_t>(it - h.begin());
+  };
+  const std::size_t nodes = col("joint_limit_nodes"), excursion = col("joint_limit_excursion_max");
+  EXPECT_EQ(nodes, col("limit_violations") + 1);
+  EXPECT_EQ(rows[1][nodes], "5");
+  EXPECT_EQ(std::stod(rows[1][excursion]), 0.125);
+  EXPECT_EQ(std::stod(rows[1][col("time_total_s")]), 0.03);
+  EXPECT_EQ(rows[1].size(), h.size());
+  EXPECT_EQ(rows[2].size(), h.size());
+  EXPECT_EQ(rows[2][nodes], "");
+  EXPECT_EQ(rows[2][col("cell_key")], r.cell->key);
 }
 
 }  // namespace

@@ -190,6 +190,83 @@ TEST(Rollout, WeightedPinvDivergesOnTheArms) {
   }
 }
 
+// Nodes with a joint outside its range and the largest excursion, recounted from the series' q.
+struct RangeCount {
+  int nodes = 0;
+  double excursion_max = 0.0;
+};
+
+RangeCount recount_ranges(const Problem& p, const Eigen::MatrixXd& q) {
+  RangeCount c;
+  for (Eigen::Index k = 0; k < q.cols(); ++k) {
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < q.rows(); ++i) {
+      const double lo = p.robot.q_min()[i], hi = p.robot.q_max()[i], v = q(i, k);
+      if (v < lo) worst = std::max(worst, lo - v);
+      if (v > hi) worst = std::max(worst, v - hi);
+    }
+    if (worst > 0.0) {
+      ++c.nodes;
+      c.excursion_max = std::max(c.excursion_max, worst);
+    }
+  }
+  return c;
+}
+
+// nk-inv-inertia finishes both arm lines but drives joints out of their URDF ranges.
+TEST(Rollout, JointRangeMeasuresMatchARecountOfTheSeries) {
+  for (const char* name : {"panda-line", "iiwa-line"}) {
+    SCOPED_TRACE(name);
+    const Problem p = load_catalogue_problem(name);
+    ASSERT_TRUE(p.robot.has_position_limits());
+    RolloutOptions o;
+    o.record_series = true;
+    const RunRecord r = run(p, "nk-inv-inertia", o);
+    ASSERT_EQ(r.status, Status::ok) << r.message;
+    ASSERT_EQ(r.series.q.cols(), r.summary.nodes);
+    const RangeCount c = recount_ranges(p, r.series.q);
+    EXPECT_GT(c.nodes, 0) << "nk-inv-inertia is known to leave the range here";
+    EXPECT_EQ(r.summary.joint_limit_nodes, c.nodes);
+    EXPECT_DOUBLE_EQ(r.summary.joint_limit_excursion_max, c.excursion_max);
+    // The start is inside every range.
+    EXPECT_EQ(recount_ranges(p, p.q0).nodes, 0);
+  }
+}
+
+TEST(Rollout, PlanarChainsHaveNoJointRanges) {
+  for (const char* name : {"paper-3r", "chain-4-gravity"}) {
+    const Problem p = load_catalogue_problem(name);
+    EXPECT_FALSE(p.robot.has_position_limits()) << name;
+    const RunRecord r = run(p, "hs-pinv");
+    ASSERT_EQ(r.status, Status::ok) << r.message;
+    EXPECT_EQ(r.summary.joint_limit_nodes, 0) << name;
+    EXPECT_EQ(r.summary.joint_limit_excursion_max, 0.0) << name;
+  }
+}
+
+// A whole-path method's trajectory is measured by the rollout's own node measures: the same
+// joint-range count, here on a trajectory built with known excursions.
+TEST(MeasureTrajectory, CountsJointRangeExcursions) {
+  const Problem p = load_catalogue_problem("panda-line");
+  const int n = p.robot.dof();
+  Trajectory traj;
+  const int nodes = 6;
+  for (int k = 0; k < nodes; ++k) traj.t.push_back(p.duration * k / (nodes - 1));
+  traj.q = p.q0.replicate(1, nodes);
+  traj.qd = traj.qdd = traj.tau = MatrixXd::Zero(n, nodes);
+  traj.q(3, 1) = p.robot.q_max()[3] + 0.2;   // node 1: one joint 0.2 above
+  traj.q(0, 3) = p.robot.q_min()[0] - 0.05;  // node 3: two joints out, the larger by 0.1
+  traj.q(5, 3) = p.robot.q_max()[5] + 0.1;
+  traj.q(2, 4) = p.robot.q_max()[2];  // node 4: at the limit is inside
+  const RunRecord r = measure_trajectory(p, traj, /*record_series=*/true);
+  ASSERT_EQ(r.summary.nodes, nodes);
+  EXPECT_EQ(r.summary.joint_limit_nodes, 2);
+  EXPECT_NEAR(r.summary.joint_limit_excursion_max, 0.2, 1e-12);
+  const RangeCount c = recount_ranges(p, r.series.q);
+  EXPECT_EQ(r.summary.joint_limit_nodes, c.nodes);
+  EXPECT_EQ(r.summary.joint_limit_excursion_max, c.excursion_max);
+}
+
 TEST(Rollout, TimeLimitStopsTheRun) {
   const Problem p = load_catalogue_problem("long-3r-circles");
   RolloutOptions o;

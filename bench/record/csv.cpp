@@ -1,7 +1,9 @@
 #include "bench/record/csv.hpp"
 
+#include <iterator>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "problems/io/text.hpp"
 
@@ -16,6 +18,27 @@ std::string value_text(const nlohmann::json& v) {
   if (v.is_number_float()) return number(v.get<double>());
   return v.dump();
 }
+
+// The summary's columns, in the order of a row (empty for a run that measured nothing).
+const char* kSummaryColumns[] = {"eps_mean",
+                                 "eps_max",
+                                 "beta_mean",
+                                 "beta_max",
+                                 "tau_norm_peak",
+                                 "path_error_max",
+                                 "path_error_rms",
+                                 "steps",
+                                 "nodes",
+                                 "limit_violations",
+                                 "joint_limit_nodes",
+                                 "joint_limit_excursion_max",
+                                 "time_per_step_median_us",
+                                 "time_per_step_p95_us",
+                                 "time_per_step_max_us",
+                                 "runner_overhead_per_step_us",
+                                 "setup_s",
+                                 "time_per_path_s",
+                                 "time_total_s"};
 
 const char* kProvenance[] = {"version", "git_commit", "date", "compiler", "build_type", "cpu_model", "host"};
 
@@ -38,31 +61,10 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
   std::ostringstream o;
   std::vector<std::string> header = {"problem", "problem_sha256", "dof", "method", "label", "kind", "repeat"};
   for (const auto& k : option_names) header.push_back("option." + k);
-  for (const char* h : {"status",
-                        "message",
-                        "eps_mean",
-                        "eps_max",
-                        "beta_mean",
-                        "beta_max",
-                        "tau_norm_peak",
-                        "path_error_max",
-                        "path_error_rms",
-                        "steps",
-                        "nodes",
-                        "limit_violations",
-                        "time_per_step_median_us",
-                        "time_per_step_p95_us",
-                        "time_per_step_max_us",
-                        "runner_overhead_per_step_us",
-                        "setup_s",
-                        "time_per_path_s",
-                        "time_total_s",
-                        "cell_key",
-                        "suite",
-                        "cell_index",
-                        "program_version",
-                        "timing_comparable"})
-    header.push_back(h);
+  header.push_back("status");
+  header.push_back("message");
+  for (const char* h : kSummaryColumns) header.push_back(h);
+  for (const char* h : {"cell_key", "suite", "cell_index", "program_version", "timing_comparable"}) header.push_back(h);
   for (const char* p : kProvenance) header.push_back(std::string("provenance.") + p);
   for (std::size_t i = 0; i < header.size(); ++i) o << (i ? "," : "") << csv_field(header[i]);
   o << "\n";
@@ -78,17 +80,21 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
     row.push_back(std::string(to_string(r.status)));
     row.push_back(r.message);
     const RunSummary& s = r.summary;
+    const std::size_t summary_at = row.size();
     if (r.measured) {
       for (double v :
            {s.eps_mean, s.eps_max, s.beta_mean, s.beta_max, s.tau_norm_peak, s.path_error_max, s.path_error_rms})
         row.push_back(number(v));
-      for (int v : {s.steps, s.nodes, s.limit_violations}) row.push_back(std::to_string(v));
-      for (double v : {s.time_per_step.median_us, s.time_per_step.p95_us, s.time_per_step.max_us,
-                       s.runner_overhead_per_step_us, s.setup_s, s.time_per_path_s, s.time_total_s})
+      for (int v : {s.steps, s.nodes, s.limit_violations, s.joint_limit_nodes}) row.push_back(std::to_string(v));
+      for (double v :
+           {s.joint_limit_excursion_max, s.time_per_step.median_us, s.time_per_step.p95_us, s.time_per_step.max_us,
+            s.runner_overhead_per_step_us, s.setup_s, s.time_per_path_s, s.time_total_s})
         row.push_back(number(v));
     } else {
-      row.insert(row.end(), 17, "");
+      row.insert(row.end(), std::size(kSummaryColumns), "");
     }
+    if (row.size() - summary_at != std::size(kSummaryColumns))
+      throw std::logic_error("runs_csv: the summary's values do not match its columns");
     row.push_back(r.cell ? r.cell->key : "");
     row.push_back(r.cell ? r.cell->suite : "");
     row.push_back(r.cell ? std::to_string(r.cell->index) : "");

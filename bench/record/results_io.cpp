@@ -61,6 +61,8 @@ json summary_to_json(const RunSummary& s) {
           {"steps", s.steps},
           {"nodes", s.nodes},
           {"limit_violations", s.limit_violations},
+          {"joint_limit_nodes", s.joint_limit_nodes},
+          {"joint_limit_excursion_max", s.joint_limit_excursion_max},
           {"time_per_step_us",
            {{"median", s.time_per_step.median_us}, {"p95", s.time_per_step.p95_us}, {"max", s.time_per_step.max_us}}},
           {"runner_overhead_per_step_us", s.runner_overhead_per_step_us},
@@ -69,7 +71,7 @@ json summary_to_json(const RunSummary& s) {
           {"time_total_s", s.time_total_s}};
 }
 
-RunSummary summary_from_json(const JsonField& f) {
+RunSummary summary_from_json(const JsonField& f, int schema_version) {
   if (!f.json().is_object()) f.fail("a summary object");
   RunSummary s;
   s.eps_mean = f.at("eps_mean").number();
@@ -82,6 +84,10 @@ RunSummary summary_from_json(const JsonField& f) {
   s.steps = f.at("steps").integer(0, kMaxInt);
   s.nodes = f.at("nodes").integer(0, kMaxInt);
   s.limit_violations = f.at("limit_violations").integer(0, kMaxInt);
+  if (schema_version >= 4) {  // before 4 joint ranges were not measured: 0, as for a robot without them
+    s.joint_limit_nodes = f.at("joint_limit_nodes").integer(0, kMaxInt);
+    s.joint_limit_excursion_max = f.at("joint_limit_excursion_max").non_negative();
+  }
   const JsonField t = f.at("time_per_step_us");
   s.time_per_step.median_us = t.at("median").number();
   s.time_per_step.p95_us = t.at("p95").number();
@@ -281,7 +287,7 @@ RunRecord run_from_json(const JsonField& f, int schema_version) {
   r.status = *st;
   if (auto v = f.find("message")) r.message = v->string();
   if (auto v = f.find("summary")) {
-    r.summary = summary_from_json(*v);
+    r.summary = summary_from_json(*v, schema_version);
     r.measured = true;
   } else {
     r.measured = false;

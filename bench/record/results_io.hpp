@@ -8,7 +8,7 @@
 // that has them names them by id, and they are the files F.series/ID.json and F.events/ID.json
 // beside it (written by store_detail), so that a results file stays small and a report finds the
 // detail when it is there. Schema versions 1 (the field "solver" where 2 has "method", series and
-// events inline) and 2 (events inline) are still read.
+// events inline), 2 (events inline) and 3 (no joint-range measures) are still read.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -22,7 +22,8 @@ namespace rrb {
 
 // 2: "method" for what ran (1: "solver"); series in a folder beside the file (1: inline).
 // 3: events in a folder beside the file too (1, 2: inline).
-// 4: the status "diverged" (filed as solver_error before).
+// 4: the summary's joint_limit_nodes and joint_limit_excursion_max (absent before: read as 0), and
+//    the status "diverged" (filed as solver_error before).
 inline constexpr int kSchemaVersion = 4;
 inline constexpr int kOldestSchemaVersion = 1;
 

@@ -34,6 +34,9 @@ struct RunSummary {
   int steps = 0;                                      // integration steps taken
   int nodes = 0;                                      // nodes measured (steps + 1 for a finished run)
   int limit_violations = 0;                           // nodes where some |tau'| > 1
+  int joint_limit_nodes = 0;                          // nodes where some q_i is outside [q_min_i, q_max_i]
+  double joint_limit_excursion_max = 0.0;             // rad or m: largest distance of a q_i beyond its range
+                                                      // (both 0 for a robot without ranges: a planar chain)
   TimingSummary time_per_step;                        // method time of one step (begin_step + 4 stages, model included)
   double runner_overhead_per_step_us = 0.0;           // median rollout time per step outside the method
   double setup_s = 0.0;                               // method construction and reset

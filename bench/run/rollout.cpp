@@ -19,7 +19,7 @@ bool finite(const Eigen::Ref<const VectorXd>& v) { return v.allFinite(); }
 class NodeMeter {
  public:
   NodeMeter(const Problem& p, std::size_t max_nodes, bool series, RunRecord& rec)
-      : p_(p), series_(series), rec_(rec), tau_norm_(p.robot.dof()) {
+      : p_(p), series_(series), rec_(rec), tau_norm_(p.robot.dof()), ranges_(p.robot.has_position_limits()) {
     if (!series) return;
     const auto N = static_cast<Eigen::Index>(max_nodes);
     const int n = p.robot.dof();
@@ -47,6 +47,14 @@ class NodeMeter {
     sum.tau_norm_peak = std::max(sum.tau_norm_peak, pk);
     sum.path_error_max = std::max(sum.path_error_max, err);
     if (pk > 1.0) ++sum.limit_violations;
+    if (ranges_) {
+      // How far q lies outside its range (a continuous joint's +-inf bounds never count).
+      const double excursion = std::max((p_.robot.q_min() - q).maxCoeff(), (q - p_.robot.q_max()).maxCoeff());
+      if (excursion > 0.0) {
+        ++sum.joint_limit_nodes;
+        sum.joint_limit_excursion_max = std::max(sum.joint_limit_excursion_max, excursion);
+      }
+    }
     if (series_) {
       Series& ser = rec_.series;
       const Eigen::Index c = sum.nodes;
@@ -83,6 +91,7 @@ class NodeMeter {
   bool series_;
   RunRecord& rec_;
   VectorXd tau_norm_;
+  bool ranges_;  // the robot has joint position ranges (a spatial arm; a planar chain has none)
   double eps_sum_ = 0.0, beta_sum_ = 0.0, err2_sum_ = 0.0;
 };
 
