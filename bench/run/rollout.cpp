@@ -19,7 +19,7 @@ bool finite(const Eigen::Ref<const VectorXd>& v) { return v.allFinite(); }
 class NodeMeter {
  public:
   NodeMeter(const Problem& p, std::size_t max_nodes, bool series, RunRecord& rec)
-      : p_(p), series_(series), rec_(rec), tau_norm_(p.robot.dof()) {
+      : p_(p), series_(series), rec_(rec), tau_norm_(p.robot.dof()), ranges_(p.robot.has_position_limits()) {
     if (!series) return;
     const auto N = static_cast<Eigen::Index>(max_nodes);
     const int n = p.robot.dof();
@@ -47,6 +47,14 @@ class NodeMeter {
     sum.tau_norm_peak = std::max(sum.tau_norm_peak, pk);
     sum.path_error_max = std::max(sum.path_error_max, err);
     if (pk > 1.0) ++sum.limit_violations;
+    if (ranges_) {
+      // How far q lies outside its range (a continuous joint's +-inf bounds never count).
+      const double excursion = std::max((p_.robot.q_min() - q).maxCoeff(), (q - p_.robot.q_max()).maxCoeff());
+      if (excursion > 0.0) {
+        ++sum.joint_limit_nodes;
+        sum.joint_limit_excursion_max = std::max(sum.joint_limit_excursion_max, excursion);
+      }
+    }
     if (series_) {
       Series& ser = rec_.series;
       const Eigen::Index c = sum.nodes;
@@ -83,6 +91,7 @@ class NodeMeter {
   bool series_;
   RunRecord& rec_;
   VectorXd tau_norm_;
+  bool ranges_;  // the robot has joint position ranges (a spatial arm; a planar chain has none)
   double eps_sum_ = 0.0, beta_sum_ = 0.0, err2_sum_ = 0.0;
 };
 
@@ -175,7 +184,12 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     const auto t0 = Clock::now();
     evaluate_stage(p, t, piece, qq, qqd, ws, s);
     StepResult r;
-    if (first) r = method.begin_step(s, rec.events);
+    // A stage state so large that the model overflows (h and J_dot q_dot grow as q_dot^2) has run
+    // away: the method is not asked, and the run has diverged.
+    if (!(finite(s.h) && finite(s.b)))
+      r = StepResult::failure(Status::diverged,
+                              "the model became non-finite at the state reached: the integration diverged");
+    if (first && r.ok()) r = method.begin_step(s, rec.events);
     if (r.ok()) r = method.evaluate(s, acc, torque);
     method_us += micros(Clock::now() - t0);
     if (r.ok() && !(finite(acc) && finite(torque)))
@@ -195,8 +209,8 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     if (!ok) break;
     if (const double peak = meter.peak(tau); peak > options.divergence_limit) {
       // The diverged node is not recorded: the summary describes the run up to it.
-      fail(StepResult::failure(Status::solver_error, "the torques diverged: max |tau'| = " + format_number(peak) +
-                                                         " > " + format_number(options.divergence_limit)),
+      fail(StepResult::failure(Status::diverged, "the torques diverged: max |tau'| = " + format_number(peak) + " > " +
+                                                     format_number(options.divergence_limit)),
            t0);
       ok = false;
       break;
@@ -219,7 +233,7 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
     q += h * qd + (h * h / 6.0) * (a1 + a2 + a3);
     qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
     if (!(finite(q) && finite(qd))) {
-      fail(StepResult::failure(Status::solver_error, "the state became non-finite: the integration diverged"),
+      fail(StepResult::failure(Status::diverged, "the state became non-finite: the integration diverged"),
            nodes[k + 1]);
       ok = false;
       break;
