@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 
 #include "solvers/kernels/linalg.hpp"
+#include "solvers/kernels/null_space_damping.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -13,10 +14,12 @@ struct HsInertiaPinvOptions {
   // sigma_min/sigma_max of J L^-T (M = L L^T), so it reduces to hs-pinv's test on J when M = I,
   // and shares its default for the same reason (the acceleration grows as 1/rcond).
   double min_rcond = 1e-3;
+  double damping = 0.0;  // null-space damping k (1/s), projected in the inertia metric (docs/methods.md)
 
   static void declare(OptionBinder<HsInertiaPinvOptions>& b) {
     b.real("min_rcond", &HsInertiaPinvOptions::min_rcond,
            "J M^-1 J^T counts as singular when sqrt(lambda_min/lambda_max) of it is below this", Range::open(0.0, 1.0));
+    declare_damping(b, &HsInertiaPinvOptions::damping);
   }
 };
 
@@ -32,6 +35,7 @@ class HsInertiaPinv final : public LocalMethod {
     g_.resize(n, p.task_dim());
     jl_.resize(p.task_dim(), n);
     lq_.resize(n, p.task_dim());
+    work_.resize(n);
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
@@ -51,6 +55,8 @@ class HsInertiaPinv final : public LocalMethod {
     // which is M^-1 J^T (J M^-1 J^T)^-1 b.
     lq_.min_norm_solve(s.b, qdd);
     llt_.matrixU().solveInPlace(qdd);
+    // -k (I - M^-1 J^T (J M^-1 J^T)^-1 J) q_dot, the projector of this method's own metric M.
+    add_null_space_damping(llt_, lq_, s.qd, options_.damping, qdd, work_);
     tau.noalias() = s.M * qdd;  // eq. 8 with B = I
     tau += s.h;
     return {};
@@ -62,6 +68,7 @@ class HsInertiaPinv final : public LocalMethod {
   MatrixXd g_;                // n x m, L^-1 J^T
   MatrixXd jl_;               // m x n, J L^-T
   TaskLQ lq_;                 // of J L^-T
+  VectorXd work_;             // n, for the damping term
 };
 
 }  // namespace

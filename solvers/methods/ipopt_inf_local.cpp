@@ -8,6 +8,7 @@
 #include "solvers/backends/ipopt_options.hpp"
 #include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
+#include "solvers/kernels/null_space_damping.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -18,6 +19,9 @@ struct IpoptInfLocalOptions : IpoptOptions {
   IpoptInfLocalOptions() : IpoptOptions{1e-10, 200} {}
   bool warm_start = true;   // start each stage from the previous stage's primal-dual point
   double min_rcond = 1e-3;  // J counts as singular below this sigma_min / sigma_max
+  // Null-space damping k (1/s), added to the LP's optimum and projected in the inertia metric
+  // (docs/methods.md): the sum tracks exactly but its peak |tau'| is above the LP's.
+  double damping = 0.0;
 
   static void declare(OptionBinder<IpoptInfLocalOptions>& b) {
     declare_ipopt_options(b, "Ipopt iteration cap per stage", 100000);
@@ -25,6 +29,7 @@ struct IpoptInfLocalOptions : IpoptOptions {
               "warm-start each stage from the previous stage's primal-dual point");
     b.real("min_rcond", &IpoptInfLocalOptions::min_rcond,
            "J counts as singular when sigma_min/sigma_max of J is below this", Range::open(0.0, 1.0));
+    declare_damping(b, &IpoptInfLocalOptions::damping);
   }
 };
 
@@ -37,6 +42,7 @@ class IpoptInfLocal final : public LocalMethod {
   void reset(const Problem& p) override {
     lp_ = InfNormLp(p.robot, p.task_dim());
     lq_.resize(p.robot.dof(), p.task_dim());
+    damping_.resize(p.robot.dof(), p.task_dim());
     x0_.resize(p.robot.dof() + 1);
     qdd_.resize(p.robot.dof());
     iterations_ = 0;
@@ -60,6 +66,7 @@ class IpoptInfLocal final : public LocalMethod {
     iterations_ += out.iterations;
     if (out.status != Status::ok) return StepResult::failure(out.status, "Ipopt: " + out.message);
     qdd = out.x.head(qdd.size());
+    if (StepResult r = damping_.add(s, options_.damping, qdd); !r.ok()) return r;  // - k (I - J_M^+ J) q_dot
     tau.noalias() = s.M * qdd;
     tau += s.h;
     return {};
@@ -82,6 +89,7 @@ class IpoptInfLocal final : public LocalMethod {
   InfNormLp lp_;
   NlpProblem nlp_;
   TaskLQ lq_;
+  InertiaNullSpaceDamping damping_;
   VectorXd x0_, qdd_;
   long iterations_ = 0, solves_ = 0;
 };

@@ -39,6 +39,7 @@
 #include "solvers/backends/small_lp.hpp"
 #include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
+#include "solvers/kernels/null_space_damping.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -60,6 +61,9 @@ struct LpInfLocalOptions {
   // small_lp.hpp, where the default is measured).
   int refactor_every = 32;
   double min_rcond = 1e-3;  // J is singular below this sigma_min / sigma_max (as ipopt-inf-local, hs-pinv)
+  // Null-space damping k (1/s), added to the LP's optimum and projected in the inertia metric
+  // (docs/methods.md): the sum tracks exactly but its peak |tau'| is above the LP's.
+  double damping = 0.0;
 
   static void declare(OptionBinder<LpInfLocalOptions>& b) {
     b.real("tol", &LpInfLocalOptions::tol,
@@ -76,6 +80,7 @@ struct LpInfLocalOptions {
               "simplex pivots between fresh factorisations of the basis (product-form updates in between)", 1, 64);
     b.real("min_rcond", &LpInfLocalOptions::min_rcond,
            "J counts as singular when sigma_min/sigma_max of J is below this", Range::open(0.0, 1.0));
+    declare_damping(b, &LpInfLocalOptions::damping);
   }
 };
 
@@ -95,6 +100,7 @@ class LpInfLocal final : public LocalMethod {
     n_ = n;
     builder_ = InfNormLp(p.robot, p.task_dim());
     lq_.resize(n, p.task_dim());
+    damping_.resize(n, p.task_dim());
     qdd0_.resize(n);
     const int m = p.task_dim();
     lp_.resize(n + 1, m, 2 * n, options_.refactor_every);
@@ -143,6 +149,7 @@ class LpInfLocal final : public LocalMethod {
     if (out != SmallLpOutcome::optimal)
       return StepResult::failure(Status::solver_error, std::string("simplex: ") + to_string(out));
     qdd = lp_.x().head(n);
+    if (StepResult r = damping_.add(s, options_.damping, qdd); !r.ok()) return r;  // - k (I - J_M^+ J) q_dot
     tau.noalias() = s.M * qdd;
     tau += s.h;
     if (!lp_.basis_has_fixed_rows()) {
@@ -204,6 +211,7 @@ class LpInfLocal final : public LocalMethod {
   int n_ = 0;
   InfNormLp builder_;
   TaskLQ lq_;
+  InertiaNullSpaceDamping damping_;
   VectorXd qdd0_;
   SmallLp lp_;
   Eigen::VectorXi warm_basis_;

@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 
 #include "solvers/kernels/linalg.hpp"
+#include "solvers/kernels/null_space_damping.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -13,10 +14,12 @@ struct NkInvInertiaOptions {
   // J M^-1 J^T counts as singular when sqrt(lambda_min / lambda_max) of it is below this; the
   // same test and default as hs-inertia-pinv, whose task matrix this method shares.
   double min_rcond = 1e-3;
+  double damping = 0.0;  // null-space damping k (1/s), projected in the inertia metric (docs/methods.md)
 
   static void declare(OptionBinder<NkInvInertiaOptions>& b) {
     b.real("min_rcond", &NkInvInertiaOptions::min_rcond,
            "J M^-1 J^T counts as singular when sqrt(lambda_min/lambda_max) of it is below this", Range::open(0.0, 1.0));
+    declare_damping(b, &NkInvInertiaOptions::damping);
   }
 };
 
@@ -32,6 +35,7 @@ class NkInvInertia final : public LocalMethod {
     g_.resize(n, p.task_dim());
     jl_.resize(p.task_dim(), n);
     c_.resize(n);
+    work_.resize(n);
     lq_.resize(n, p.task_dim());
   }
 
@@ -55,6 +59,9 @@ class NkInvInertia final : public LocalMethod {
     lq_.min_norm_solve(rhs, qdd);
     qdd -= c_;
     llt_.matrixU().solveInPlace(qdd);  // q_ddot = L^-T u
+    // -k (I - M^-1 J^T (J M^-1 J^T)^-1 J) q_dot: the objective's metric in q_ddot is M, so this is also
+    // the minimiser of (tau + k M q_dot)^T M^-1 (tau + k M q_dot), the damping inside the optimisation.
+    add_null_space_damping(llt_, lq_, s.qd, options_.damping, qdd, work_);
     tau.noalias() = s.M * qdd;
     tau += s.h;
     return {};
@@ -66,6 +73,7 @@ class NkInvInertia final : public LocalMethod {
   MatrixXd g_;
   MatrixXd jl_;
   VectorXd c_;
+  VectorXd work_;  // n, for the damping term
   TaskLQ lq_;
 };
 

@@ -16,6 +16,7 @@
 #include "solvers/backends/nlopt_adapter.hpp"
 #include "solvers/kernels/inf_norm_lp.hpp"
 #include "solvers/kernels/linalg.hpp"
+#include "solvers/kernels/null_space_damping.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -32,6 +33,9 @@ struct NloptInfLocalOptions {
   int maxeval = 500;                                 // NLopt maxeval per stage (objective evaluations)
   bool warm_start = true;   // start from the previous stage's solution when it is the better start
   double min_rcond = 1e-3;  // J counts as singular below this sigma_min / sigma_max
+  // Null-space damping k (1/s), added to the LP's optimum and projected in the inertia metric
+  // (docs/methods.md): the sum tracks exactly but its peak |tau'| is above the LP's.
+  double damping = 0.0;
 
   static void declare(OptionBinder<NloptInfLocalOptions>& b) {
     b.choice("algorithm", &NloptInfLocalOptions::algorithm,
@@ -48,6 +52,7 @@ struct NloptInfLocalOptions {
               "than the minimum-norm solution's");
     b.real("min_rcond", &NloptInfLocalOptions::min_rcond,
            "J counts as singular when sigma_min/sigma_max of J is below this", Range::open(0.0, 1.0));
+    declare_damping(b, &NloptInfLocalOptions::damping);
   }
 };
 
@@ -61,6 +66,7 @@ class NloptInfLocal final : public LocalMethod {
     const int n = p.robot.dof();
     lp_ = InfNormLp(p.robot, p.task_dim());
     lq_.resize(n, p.task_dim());
+    damping_.resize(n, p.task_dim());
     qdd_.resize(n);
     have_previous_ = false;
     previous_.resize(n + 1);
@@ -142,9 +148,10 @@ class NloptInfLocal final : public LocalMethod {
       return StepResult::failure(Status::not_converged, out.message + ", but off the task (|J q_ddot - b| = " +
                                                             format_number((s.J * out.x.head(n) - s.b).norm()) + ")");
     qdd = out.x.head(n);
+    if (StepResult r = damping_.add(s, options_.damping, qdd); !r.ok()) return r;  // - k (I - J_M^+ J) q_dot
     tau.noalias() = s.M * qdd;
     tau += s.h;
-    previous_ = out.x;
+    previous_ = out.x;  // the LP's own optimum (undamped): the next stage's warm start
     have_previous_ = true;
     return {};
   }
@@ -170,6 +177,7 @@ class NloptInfLocal final : public LocalMethod {
   InfNormLp lp_;
   NloptProblem nlp_;
   TaskLQ lq_;
+  InertiaNullSpaceDamping damping_;
   VectorXd qdd_, previous_;
   double task_scale_ = 1.0;
   VectorXd limit_, torque_scale_;  // limit_: tau_max then |tau_min| (2n)

@@ -11,6 +11,7 @@
 
 #include "problems/load_measures.hpp"
 #include "solvers/kernels/linalg.hpp"
+#include "solvers/kernels/null_space_damping.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -47,6 +48,10 @@ struct TmaOptions {
   OnNotConverged on_not_converged = OnNotConverged::accept;
   double min_rcond = 1e-3;      // J is singular when sigma_min / sigma_max falls below this (as hs-pinv)
   double eq7_min_rcond = 1e-5;  // eq. 7 (row-equilibrated) is singular below this reciprocal condition estimate
+  // Null-space damping k (1/s): -k (I - J_M^+ J) q_dot added to TMA's acceleration, which is eq. 7 with
+  // alpha = L tau_d, tau_d = -k M (I - J_M^+ J) q_dot (docs/methods.md): the relations, the band and the
+  // modification loop are about the torque less tau_d. 0 = the paper's algorithm.
+  double damping = 0.0;
 
   static void declare(OptionBinder<TmaOptions>& b) {
     b.real("r", &TmaOptions::r, "band half-width: (1-r) eps <= |tau'_i| <= (1+r) eps (eq. 12)", Range::open(0.0, 1.0));
@@ -84,6 +89,7 @@ struct TmaOptions {
     b.real("eq7_min_rcond", &TmaOptions::eq7_min_rcond,
            "reciprocal condition estimate of the row-equilibrated eq. 7 below which it is singular",
            Range::open(0.0, 1.0));
+    declare_damping(b, &TmaOptions::damping);
   }
 };
 
@@ -116,6 +122,7 @@ class Tma final : public LocalMethod {
     tau_.resize(n);
     tn_.resize(n);
     lq_.resize(n, p.task_dim());
+    damping_.resize(n, p.task_dim());
     modifications_ = 0;
     loop_iterations_ = 0;
     accepted_unconverged_ = 0;
@@ -168,10 +175,16 @@ class Tma final : public LocalMethod {
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
-    if (planned_) return solve_eq7(s, qdd, tau);
-    // No plan yet (the load is negligible): the minimum-norm start of step 1.
-    if (!(lq_.factorise(s.J) >= 1e-12)) return StepResult::failure(Status::singular, "J has lost rank");
-    lq_.min_norm_solve(s.b, qdd);
+    if (planned_) {
+      if (StepResult r = solve_eq7(s, qdd, tau); !r.ok()) return r;
+    } else {
+      // No plan yet (the load is negligible): the minimum-norm start of step 1.
+      if (!(lq_.factorise(s.J) >= 1e-12)) return StepResult::failure(Status::singular, "J has lost rank");
+      lq_.min_norm_solve(s.b, qdd);
+    }
+    // The damping term on top of TMA's own acceleration. The mode (begin_step) is decided on the
+    // undamped torques, so k = 0 and k > 0 plan alike at a given state.
+    if (StepResult r = damping_.add(s, options_.damping, qdd); !r.ok()) return r;
     tau.noalias() = s.M * qdd;
     tau += s.h;
     return {};
@@ -383,6 +396,7 @@ class Tma final : public LocalMethod {
   LuRcond lu_rcond_;
   Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod_;
   TaskLQ lq_;
+  InertiaNullSpaceDamping damping_;
   int modifications_ = 0, loop_iterations_ = 0, accepted_unconverged_ = 0;
 };
 
