@@ -11,6 +11,9 @@
 // Under AddressSanitizer (make sanitize) the sanitizer owns the allocator: no replacement is
 // compiled and the tests are skipped.
 //
+// Every method that declares the null-space `damping` option is also tested with damping=1, which
+// takes the damping branch of its step.
+//
 // Methods left out, by name: ipopt-inf-local and nlopt-inf-local, which call external solvers
 // (Ipopt, NLopt) that allocate inside. Every other registered local method is tested, including
 // any added later; lp-inf-local is covered when it is registered.
@@ -289,14 +292,28 @@ long allocations() { return g_new_calls + g_malloc_calls; }
 struct Case {
   std::string method;
   int n;
+  OptionText options;  // {} or {damping: 1}
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << c.method << " on chain-" << c.n << "-gen"; }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.method << (c.options.empty() ? "" : ":damping=1") << " on chain-" << c.n << "-gen";
+}
+
+bool declares_damping(const std::string& method) {
+  for (const auto& m : method_registry().list())
+    if (m.name == method)
+      for (const auto& o : m.options)
+        if (o.name == "damping") return true;
+  return false;
+}
 
 std::vector<Case> cases() {
   std::vector<Case> v;
   for (const auto& m : tested_methods())
-    for (int n : {3, 4, 8}) v.push_back({m, n});
+    for (int n : {3, 4, 8}) {
+      v.push_back({m, n, {}});
+      if (declares_damping(m)) v.push_back({m, n, {{"damping", "1"}}});
+    }
   return v;
 }
 
@@ -319,7 +336,7 @@ constexpr int kWarm = 10, kSteps = 1000;
 TEST_P(StepAllocations, NoneAlongThePathOnceWarm) {
   const Case c = GetParam();
   const Problem p = generate_chain(c.n);
-  MadeMethod m = method_registry().make(c.method, {});
+  MadeMethod m = method_registry().make(c.method, c.options);
   m.method->reset(p);
   Stepper stepper(p, *m.method);
   ASSERT_GE(stepper.steps_left(), kWarm + kSteps);
@@ -376,7 +393,7 @@ TEST_P(StepAllocations, NoneAtAStateInTmasBand) {
     q = r.series.q.col(node);
     qd = r.series.qd.col(node);
   }
-  MadeMethod m = method_registry().make(c.method, {});
+  MadeMethod m = method_registry().make(c.method, c.options);
   m.method->reset(p);
   Stepper stepper(p, *m.method);
   stepper.set_state(node, q, qd);
@@ -402,7 +419,8 @@ TEST_P(StepAllocations, NoneAtAStateInTmasBand) {
 
 INSTANTIATE_TEST_SUITE_P(Registry, StepAllocations, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& i) {
-                           std::string s = i.param.method + "_n" + std::to_string(i.param.n);
+                           std::string s = i.param.method + "_n" + std::to_string(i.param.n) +
+                                           (i.param.options.empty() ? "" : "_damping");
                            for (char& ch : s)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return s;
