@@ -174,7 +174,7 @@ TEST(DampingBehaviour, StopsTheWhiplashOfAnUndampedMethod) {
                 << format_number(runs[damped].summary.tau_norm_peak) << ", mean beta "
                 << format_number(runs[damped].summary.beta_mean) << "\n";
     }
-    EXPECT_NE(runs[0].status, Status::ok) << w.method << " on " << w.problem << ": no whiplash to damp";
+    EXPECT_EQ(runs[0].status, Status::diverged) << w.method << " on " << w.problem << ": no whiplash to damp";
     EXPECT_EQ(runs[1].status, Status::ok) << w.method << " damped on " << w.problem << ": " << runs[1].message;
     EXPECT_LT(runs[1].summary.tau_norm_peak, runs[0].summary.tau_norm_peak);
   }
