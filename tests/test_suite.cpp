@@ -172,11 +172,11 @@ TEST_F(SuiteTest, ShippedSuitesLoad) {
     const Suite s = load_suite(name);
     EXPECT_GT(s.cells.size(), 0u) << name;
   }
-  // The damping sweep: every method that declares `damping`, six values of k, on two problems.
+  // The damping sweep: every method that declares `damping`, six values of k, on four problems.
   std::size_t damped = 0;
   for (const auto& m : method_registry().list())
     for (const auto& o : m.options) damped += o.name == "damping";
-  EXPECT_EQ(load_suite("damping").cells.size(), damped * 6 * 2);
+  EXPECT_EQ(load_suite("damping").cells.size(), damped * 6 * 4);
   // Every registered method is in the baselines, on every catalogue problem.
   const Suite b = load_suite("baselines");
   EXPECT_EQ(b.cells.size(), method_registry().list().size() * catalogue_names().size());
