@@ -24,12 +24,14 @@ run: build
 	$(RRBENCH) suite paper --rerun --out results/latest.json
 
 # Regenerates what results/ holds from the code as it is: the paper and baselines suites, their
-# report (results/report/index.md and plots), the paper note, and the README's headline table.
+# report (results/report/index.md and plots), the paper note, and the README's headline table. The
+# damping suite runs its cells in parallel: its figures are statuses, loads and torques, not times.
 results: build
 	$(RRBENCH) suite paper --rerun --out results/paper.json > results/paper-table.md
 	$(RRBENCH) suite baselines --rerun --out results/baselines.json > /dev/null
+	$(RRBENCH) suite damping --rerun -j $(JOBS) --out results/damping.json > /dev/null
 	rm -rf results/report
-	$(RRBENCH) report results/paper.json results/baselines.json --out results/report
+	$(RRBENCH) report results/paper.json results/baselines.json results/damping.json --out results/report
 	$(RRBENCH) paper-note --out results/paper-3r.md
 	bash scripts/readme-table.sh results/paper-table.md README.md
 
@@ -49,12 +51,13 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) $(SANITIZE_EXCLUDE)
-# Ipopt's per-stage LP over the 10 s problem takes over ten minutes instrumented, and the install
-# test builds an uninstrumented project against the instrumented libraries (ASan must come first);
-# the Release run of `make test` covers both. The KDL comparison is left out too: Debian's KDL library
+# Ipopt's per-stage LP over the 10 s problem takes over ten minutes instrumented, and over the Panda
+# line 24 s even in Release (the longest test but one); the install test builds an uninstrumented
+# project against the instrumented libraries (ASan must come first). The Release run of `make test`
+# covers all three. The KDL comparison is left out too: Debian's KDL library
 # is built without the sanitizer, and Eigen vectors it allocates are freed by instrumented code with a
 # different aligned-allocation scheme (a false heap-buffer-overflow in Eigen's handmade_aligned_free).
-SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_long_3r_circles|install\.|SpatialVsKdl"
+SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_(long_3r_circles|panda_line)|install\.|SpatialVsKdl"
 
 # Bounded libFuzzer runs from the seed corpora (FUZZ_SECONDS in all, default 60: half to the loaders,
 # fuzz_problem, a quarter to the gnuplot strings, fuzz_gnuplot, a quarter to the URDF reader,
