@@ -16,6 +16,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(RRB_WERROR "Treat warnings as errors (CI sets this)" OFF)
 option(RRB_BUILD_TESTS "Build the unit tests" ON)
+option(RRB_BUILD_BENCHMARKS "Build the micro-benchmarks, rrb_micro (Google Benchmark, GLPK, CLP)" ON)
 option(RRB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RRB_FUZZ "Build the libFuzzer targets (clang)" OFF)
 

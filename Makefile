@@ -44,20 +44,24 @@ scaling: build
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer (without the
+# micro-benchmarks, which the tests do not use). -g1: line tables only, enough for the sanitizers'
+# stack traces; compiling a test file with -g1 took 33 % less CPU time than with -g (56 s against
+# 84 s for tests/test_rollout.cpp, one run each), and it is the same optimised code.
 # (Warnings are the main build's concern: the optimiser sees different code here and warns differently.)
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRB_SANITIZE=ON
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+	  -DRRB_SANITIZE=ON -DRRB_BUILD_BENCHMARKS=OFF
 	cmake --build build-asan -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) $(SANITIZE_EXCLUDE)
 # Ipopt's per-stage LP over the 10 s problem takes over ten minutes instrumented, and over the Panda
-# line 24 s even in Release (the longest test but one); the install test builds an uninstrumented
-# project against the instrumented libraries (ASan must come first). The Release run of `make test`
-# covers all three. The KDL comparison is left out too: Debian's KDL library
+# line and Hollerbach and Suh's long line 24 s and more even in Release (the longest tests); the
+# install test builds an uninstrumented project against the instrumented libraries (ASan must come
+# first). The Release run of `make test` covers all of them. The KDL comparison is left out too: Debian's KDL library
 # is built without the sanitizer, and Eigen vectors it allocates are freed by instrumented code with a
 # different aligned-allocation scheme (a false heap-buffer-overflow in Eigen's handmade_aligned_free).
-SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_(long_3r_circles|panda_line)|install\.|SpatialVsKdl"
+SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_(long_3r_circles|panda_line|hs_long_line)|install\.|SpatialVsKdl"
 
 # Bounded libFuzzer runs from the seed corpora (FUZZ_SECONDS in all, default 60: half to the loaders,
 # fuzz_problem, a quarter to the gnuplot strings, fuzz_gnuplot, a quarter to the URDF reader,
@@ -67,7 +71,8 @@ SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_(long_3r_circles|panda_line)|install\
 # -timeout makes an input that hangs a failure in seconds (the fuzzer found one: a joint loop).
 FUZZ_SECONDS ?= 60
 fuzz: deps
-	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRB_FUZZ=ON -DRRB_BUILD_TESTS=OFF
+	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRRB_FUZZ=ON -DRRB_BUILD_TESTS=OFF \
+	  -DRRB_BUILD_BENCHMARKS=OFF
 	cmake --build build-fuzz -j $(JOBS) --target fuzz_problem fuzz_gnuplot fuzz_urdf
 	mkdir -p build-fuzz/corpus build-fuzz/corpus-gnuplot build-fuzz/corpus-urdf
 	cp problems/catalogue/*.json tests/bad_inputs/*.json build-fuzz/corpus/

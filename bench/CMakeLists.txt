@@ -19,4 +19,7 @@ target_compile_definitions(rrb_bench PRIVATE
 
 add_executable(rrbench main.cpp)
 target_link_libraries(rrbench PRIVATE rrb_bench rrb_warnings)
-add_subdirectory(micro)
+# The micro-benchmarks: left out of the sanitized build (make sanitize), which times nothing.
+if(RRB_BUILD_BENCHMARKS)
+  add_subdirectory(micro)
+endif()
