@@ -83,7 +83,7 @@ TEST(Problem, PaperProblemMatchesMethodsPage) {
 TEST(Problem, EveryCatalogueProblemLoadsAndStartsOnItsPath) {
   const auto names = catalogue_names();
   for (const char* must :
-       {"paper-3r", "long-3r-circles", "chain-4-gravity", "chain-8-gravity", "panda-line", "iiwa-line"})
+       {"paper-3r", "long-3r-circles", "hs-long-line", "chain-4-gravity", "chain-8-gravity", "panda-line", "iiwa-line"})
     EXPECT_NE(std::find(names.begin(), names.end(), must), names.end()) << must;
   for (const auto& name : names) {
     const Problem p = load_catalogue_problem(name);
@@ -105,6 +105,32 @@ TEST(Problem, EveryCatalogueProblemLoadsAndStartsOnItsPath) {
     // The start is well inside every joint range.
     EXPECT_TRUE(((p.q0 - p.robot.q_min()).array() > 0.1).all()) << arm;
     EXPECT_TRUE(((p.robot.q_max() - p.q0).array() > 0.1).all()) << arm;
+  }
+}
+
+TEST(Problem, HollerbachSuhLongLineIsTheirPath) {
+  // The arm of paper-3r at rest at q0 = (45, -135, 135) deg, a straight line from its tip to
+  // (2.25, -0.4) m, bang-bang along the line with |acceleration| sqrt(2) m/s^2, rest to rest.
+  const Problem p = load_catalogue_problem("hs-long-line");
+  const Problem paper = load_catalogue_problem("paper-3r");
+  ASSERT_TRUE(p.robot.planar());
+  EXPECT_EQ(p.robot.tau_max(), paper.robot.tau_max());
+  EXPECT_EQ(p.robot.tau_max(), (VectorXd(3) << 54, 24, 6).finished());
+  const double d = std::numbers::pi / 180.0;
+  EXPECT_LT((p.q0 - VectorXd(Eigen::Vector3d(45 * d, -135 * d, 135 * d))).norm(), 1e-12);
+  EXPECT_EQ(p.qd0.norm(), 0.0);
+  // The tip of q0, by hand: (cos 45 + cos(-90) + cos 45, sin 45 + sin(-90) + sin 45).
+  const Eigen::Vector2d x0(std::sqrt(2.0), std::sqrt(2.0) - 1.0), x1(2.25, -0.4);
+  EXPECT_LT((p.path->eval(0).x - x0).norm(), 1e-12);
+  EXPECT_LT((p.path->eval(p.duration, p.path->num_pieces() - 1).x - x1).norm(), 1e-12);
+  EXPECT_LT(p.path->eval(p.duration, p.path->num_pieces() - 1).xd.norm(), 1e-12);
+  const Eigen::Vector2d u = (x1 - x0).normalized();
+  for (double f : {0.1, 0.3, 0.49, 0.51, 0.8, 0.99}) {
+    const double t = f * p.duration;
+    const PathPoint pt = p.path->eval(t, p.path->piece_at(t));
+    EXPECT_NEAR(pt.xdd.norm(), std::sqrt(2.0), 1e-12) << t;
+    EXPECT_NEAR(std::abs(pt.xdd.dot(u)), std::sqrt(2.0), 1e-12) << "along the line, t = " << t;
+    EXPECT_EQ(pt.xdd.dot(u) > 0, f < 0.5) << "accelerating, then decelerating; t = " << t;
   }
 }
 
