@@ -181,7 +181,7 @@ TEST(DampingBehaviour, StopsTheWhiplashOfAnUndampedMethod) {
 }
 
 // The option is where the documentation says, and only there: every local method with a self-motion
-// has it, weighted-pinv (not exactly tracking) and the whole-path method do not. A method added later
+// has it, weighted-pinv (not exactly tracking) and the whole-path methods do not. A method added later
 // makes this fail until it is placed on one side.
 TEST(DampingOption, DeclaredByTheMethodsWithASelfMotion) {
   for (const MethodInfo& info : method_registry().list()) {
@@ -189,7 +189,8 @@ TEST(DampingOption, DeclaredByTheMethodsWithASelfMotion) {
         std::any_of(kDamped.begin(), kDamped.end(), [&](const Damped& d) { return d.method == info.name; });
     EXPECT_EQ(has_damping_option(info), listed) << info.name;
     if (!listed) {
-      EXPECT_TRUE(info.name == "weighted-pinv" || info.name == "ipopt-inf-global") << info.name;
+      EXPECT_TRUE(info.name == "weighted-pinv" || info.name == "ipopt-inf-global" || info.name == "ipopt-l2-global")
+          << info.name;
     }
   }
   EXPECT_THROW(method_registry().make("hs-pinv", {{"damping", "-1"}}), OptionError);

@@ -35,6 +35,13 @@ nlohmann::json run(const Problem& p, const std::string& method, const OptionText
   return run_to_json(execute_run(p, MethodSpec{method, method, options}, RolloutOptions{}));
 }
 double peak_of(const nlohmann::json& r) { return r.at("summary").at("tau_norm_peak").get<double>(); }
+// A run's events of one type.
+std::vector<nlohmann::json> events_of(const nlohmann::json& r, const std::string& type) {
+  std::vector<nlohmann::json> out;
+  for (const auto& e : r.at("events"))
+    if (e.at("type") == type) out.push_back(e);
+  return out;
+}
 
 // The paper's problem at the default N = 100, solved once for the tests that need it.
 const nlohmann::json& paper_default() {
@@ -288,20 +295,54 @@ TEST(InfGlobalPaper, DoublingTheNodesChangesThePeakLittle) {
   std::cout << "peak N = 100: " << peak_of(a) << ", N = 200: " << peak_of(b) << ", change " << change << "\n";
   RecordProperty("peak_change_100_to_200", std::to_string(change));
   EXPECT_LT(std::abs(change), kDiscretisationTolerance);
+  // The default run's mesh check is this comparison: its solve at 2N from the N answer reaches the
+  // optimum the separate N = 200 run reaches from the init rollout.
+  const nlohmann::json& check = a.at("counters").at("mesh_check");
+  EXPECT_EQ(check.at("intervals"), 200);
+  EXPECT_EQ(check.at("status"), "ok");
+  EXPECT_NEAR(check.at("value").get<double>(), peak_of(a), 1e-12);
+  EXPECT_NEAR(check.at("value_2N").get<double>(), peak_of(b), 1e-6);
+  EXPECT_NEAR(check.at("change").get<double>(), std::abs(change), 1e-6);
+  EXPECT_EQ(check.at("passed"), std::abs(change) <= 1e-3);
+  ASSERT_EQ(events_of(a, "mesh_check").size(), 1u) << "the check is an event of the run too";
+  EXPECT_EQ(events_of(a, "mesh_check")[0].at("data"), check);
 }
 
 TEST(InfGlobalPaper, ExactHessianReachesTheSameOptimum) {
-  // hessian=exact changes the path Ipopt takes, not the programme: the same optimum to the solver's
-  // tolerance, as tightly tracked.
+  // hessian=exact changes the path Ipopt takes, not the programme: the same optimum as the default
+  // (auto, which converges with L-BFGS here) to the solver's tolerance, as tightly tracked.
   const Problem p = load_catalogue_problem("paper-3r");
   const nlohmann::json& a = paper_default();
   const nlohmann::json b = run(p, "ipopt-inf-global", {{"hessian", "exact"}});
   ASSERT_EQ(a.at("status"), "ok") << a.at("message");
   ASSERT_EQ(b.at("status"), "ok") << b.at("message");
-  std::cout << "N = 100: L-BFGS peak " << peak_of(a) << " in " << a.at("counters").at("ipopt_iterations")
+  EXPECT_EQ(a.at("counters").at("hessian"), "lbfgs");
+  EXPECT_EQ(b.at("counters").at("hessian"), "exact");
+  std::cout << "N = 100: default (L-BFGS) peak " << peak_of(a) << " in " << a.at("counters").at("ipopt_iterations")
             << " iterations, exact Hessian " << peak_of(b) << " in " << b.at("counters").at("ipopt_iterations") << "\n";
   EXPECT_NEAR(peak_of(b), peak_of(a), 1e-6);
   EXPECT_LT(b.at("summary").at("path_error_max").get<double>(), 1e-8);
+}
+
+TEST(InfGlobalPaper, AutoTurnsToTheExactHessianWhenLbfgsHasNotConverged) {
+  // hessian=auto with too few L-BFGS iterations to converge: the exact Hessian from the same start
+  // finishes, and reaches the same optimum; the event says what L-BFGS had reached.
+  const Problem p = load_catalogue_problem("paper-3r");
+  const nlohmann::json& a = paper_default();
+  const nlohmann::json b = run(p, "ipopt-inf-global", {{"lbfgs_iterations", "3"}});
+  ASSERT_EQ(b.at("status"), "ok") << b.at("message");
+  EXPECT_EQ(b.at("counters").at("hessian"), "exact");
+  ASSERT_EQ(events_of(b, "hessian_fallback").size(), 1u);
+  const nlohmann::json e = events_of(b, "hessian_fallback")[0];
+  EXPECT_EQ(e.at("data").at("lbfgs_status"), "not_converged");
+  EXPECT_EQ(e.at("data").at("lbfgs_iterations"), 3);
+  EXPECT_GT(b.at("counters").at("ipopt_iterations").get<int>(), 3);
+  EXPECT_NEAR(peak_of(b), peak_of(a), 1e-6);
+  // hessian=lbfgs with the same cap stops there, not converged: auto is what made the difference.
+  const nlohmann::json c = run(p, "ipopt-inf-global", {{"hessian", "lbfgs"}, {"max_iter", "3"}});
+  EXPECT_EQ(c.at("status"), "not_converged") << c.at("message");
+  EXPECT_EQ(c.at("counters").at("hessian"), "lbfgs");
+  EXPECT_TRUE(c.at("events").empty());
 }
 
 TEST(InfGlobalPaper, InitialisationDoesNotChangeTheOptimum) {
@@ -435,8 +476,7 @@ TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
                               RolloutOptions{.record_series = true}));  // the series inline
   ASSERT_EQ(r.at("status"), "ok") << r.at("message");
   if (r.at("counters").at("init") != "hs-min-torque-range") {
-    ASSERT_EQ(r.at("events").size(), 1u);
-    EXPECT_EQ(r.at("events").at(0).at("type"), "init_fallback");
+    EXPECT_EQ(events_of(r, "init_fallback").size(), 1u);
   }
   std::cout << std::setprecision(12) << "3R holding still (runner, init " << r.at("counters").at("init") << "): peak "
             << peak_of(r) << "\n"
@@ -496,7 +536,8 @@ TEST(InfGlobalMethod, RegisteredWithItsOptionsAndReportsAFailedStartAsAStatus) {
       std::set<std::string> names;
       for (const auto& o : m.options) names.insert(o.name);
       for (const char* k :
-           {"nodes", "objective", "init", "tol", "max_iter", "max_cpu_time", "linear_solver", "hessian"})
+           {"nodes", "objective", "init", "tol", "max_iter", "max_cpu_time", "linear_solver", "hessian",
+            "lbfgs_iterations"})
         EXPECT_TRUE(names.count(k)) << k;
     }
   EXPECT_TRUE(found);

@@ -1,18 +1,28 @@
-// ipopt-inf-global: the whole-path infinity-norm problem (docs/methods.md, "Infinity-norm formulations",
-// "Whole path") by direct transcription, solved by Ipopt through its adapter:
+// ipopt-inf-global and ipopt-l2-global: the whole-path torque minimisations (docs/methods.md,
+// "Infinity-norm formulations", "Whole path") by direct transcription, solved by Ipopt through its
+// adapter. ipopt-inf-global minimises the peak:
 //   min s  s.t.  q_0 = q0, q_dot(0) = qd0,  f(q_k) = X_des(t_k) at every node,
-//                -s |tau_min_i| <= tau_{k,i} <= s tau_max_i,  tau_k = M(q_k) qdd_k + h(q_k, qd_k).
-// The grid, the difference scheme (second order everywhere, one-sided at the ends and at path
-// breakpoints, which are always nodes) and the derivatives are in transcription.hpp. The Hessian is
-// Ipopt's L-BFGS by default, or exact (second-order dual numbers) with hessian=exact; how the two
-// compare is measured in docs/performance-inf-global.md. The optimum bounds the peak |tau'| any
-// exactly tracking method can reach on the path, at this discretisation (torques are constrained at
-// the nodes only, with O(h^2) difference errors).
+//                -s |tau_min_i| <= tau_{k,i} <= s tau_max_i,  tau_k = M(q_k) qdd_k + h(q_k, qd_k);
+// ipopt-l2-global the sum over the torque points of |tau'_k|^2 under the same constraints (the
+// whole-path counterpart of hs-min-torque; its old spelling, ipopt-inf-global:objective=sum-squares,
+// is still accepted). The grid, the difference scheme (second order everywhere, one-sided at the
+// ends and at path breakpoints, which are always nodes) and the derivatives are in transcription.hpp.
+// The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
+// (auto) L-BFGS, and where it has not converged within lbfgs_iterations, the exact Hessian from
+// the same start. Why, and how the two compare: docs/performance-inf-global.md. The optimum
+// bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
+// path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
+// errors).
 //
 // Initialisation: a local method's rollout (option init) interpolated at the nodes by cubic Hermite
 // interpolation of its (q, q_dot) and projected onto the path; if that rollout fails, hs-pinv's;
 // if that fails too, q0 carried along the path node by node (minimum-norm Gauss-Newton steps). The
 // initial s is the peak |tau'| of the initial positions under the transcription's own scheme.
+//
+// Mesh check (option mesh_check, on by default): after an ok solve at N intervals, a second solve at
+// 2N started from the first's trajectory; the change of the minimised measure (the peak, absolute;
+// the integral of |tau'|^2, relative) is the counter mesh_check, passed when at most 1e-3. The
+// answer is the solve at N either way.
 //
 // The run's stop flag and time limit (PathContext) are checked between these stages and at every
 // Ipopt iteration, so an interrupt or the limit ends the solve one iteration later.
@@ -22,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/load_measures.hpp"
 #include "problems/model/inverse_kinematics.hpp"
 #include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/backends/ipopt_options.hpp"
@@ -31,41 +42,66 @@
 namespace rrb {
 namespace {
 
-enum class HessianKind { lbfgs, exact };
+enum class HessianKind { automatic, lbfgs, exact };
 const ChoiceTable<PathObjective> kObjectives{{"peak", PathObjective::peak},
                                              {"sum-squares", PathObjective::sum_squares}};
-const ChoiceTable<HessianKind> kHessians{{"lbfgs", HessianKind::lbfgs}, {"exact", HessianKind::exact}};
+const ChoiceTable<HessianKind> kHessians{
+    {"auto", HessianKind::automatic}, {"lbfgs", HessianKind::lbfgs}, {"exact", HessianKind::exact}};
 
-// tol, max_iter and linear_solver: IpoptOptions (defaults 1e-8, 3000, mumps).
-struct IpoptInfGlobalOptions : IpoptOptions {
-  IpoptInfGlobalOptions() : IpoptOptions{1e-8, 3000} {}
-  int nodes = 100;                                // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
-  PathObjective objective = PathObjective::peak;  // peak: max |tau'| (epigraph); sum-squares: sum of |tau'|^2
-  std::string init = "hs-min-torque-range";       // local method whose rollout starts the solve ("none": q0)
-  double max_cpu_time = 600.0;                    // s, Ipopt max_cpu_time
-  int print_level = 0;                            // Ipopt print_level (0: silent)
-  HessianKind hessian = HessianKind::lbfgs;       // lbfgs: Ipopt's limited-memory approximation; exact
+// The options both methods share. tol, max_iter and linear_solver: IpoptOptions (defaults 1e-8,
+// 3000, mumps).
+struct WholePathOptions : IpoptOptions {
+  WholePathOptions() : IpoptOptions{1e-8, 3000} {}
+  int nodes = 100;                            // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
+  std::string init = "hs-min-torque-range";   // local method whose rollout starts the solve ("none": q0)
+  double max_cpu_time = 600.0;                // s, Ipopt max_cpu_time
+  int print_level = 0;                        // Ipopt print_level (0: silent)
+  HessianKind hessian = HessianKind::automatic;  // auto: lbfgs, then exact if it did not converge
+  int lbfgs_iterations = 500;                      // auto: the L-BFGS solve's iteration cap
+  bool mesh_check = true;                          // solve again at 2N from the answer, and compare
 
-  static void declare(OptionBinder<IpoptInfGlobalOptions>& b) {
-    b.integer("nodes", &IpoptInfGlobalOptions::nodes,
+  template <class O>
+  static void declare_shared(OptionBinder<O>& b) {
+    b.integer("nodes", static_cast<int O::*>(&WholePathOptions::nodes),
               "intervals N of the grid (N + 1 nodes, every path breakpoint one of them, at least 3 per path "
               "piece); 0: one interval per problem dt",
               0, 100000);
-    b.choice("objective", &IpoptInfGlobalOptions::objective,
-             "peak: minimise max |tau'| over the nodes; sum-squares: minimise the sum over nodes of |tau'|^2",
-             kObjectives);
-    b.choice("init", &IpoptInfGlobalOptions::init,
+    b.choice("init", static_cast<std::string O::*>(&WholePathOptions::init),
              "local method whose rollout initialises the solve (falls back to hs-pinv, then to q0 carried "
              "along the path); none: q0 carried along the path",
              {"hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma", "none"});
     declare_ipopt_options(b, "Ipopt iteration cap", 1000000);
-    b.real("max_cpu_time", &IpoptInfGlobalOptions::max_cpu_time, "Ipopt CPU-time limit in seconds", Range::positive());
-    b.integer("print_level", &IpoptInfGlobalOptions::print_level, "Ipopt print_level (0: silent)", 0, 12);
-    b.choice("hessian", &IpoptInfGlobalOptions::hessian,
-             "Hessian of the Lagrangian: lbfgs (Ipopt's limited-memory quasi-Newton) or exact (second "
-             "derivatives by forward-over-forward differentiation)",
+    b.real("max_cpu_time", static_cast<double O::*>(&WholePathOptions::max_cpu_time), "Ipopt CPU-time limit in seconds",
+           Range::positive());
+    b.integer("print_level", static_cast<int O::*>(&WholePathOptions::print_level), "Ipopt print_level (0: silent)", 0,
+              12);
+    b.choice("hessian", static_cast<HessianKind O::*>(&WholePathOptions::hessian),
+             "Hessian of the Lagrangian: lbfgs (Ipopt's limited-memory quasi-Newton), exact (second derivatives "
+             "by forward-over-forward differentiation), or auto: lbfgs, and when it has not converged within "
+             "lbfgs_iterations, exact from the same start",
              kHessians);
+    b.integer("lbfgs_iterations", static_cast<int O::*>(&WholePathOptions::lbfgs_iterations),
+              "hessian=auto: the iteration cap of the L-BFGS solve before the exact Hessian takes over", 1, 1000000);
+    b.boolean("mesh_check", static_cast<bool O::*>(&WholePathOptions::mesh_check),
+              "after an ok solve, solve again at twice the intervals from its answer and record the change of "
+              "the minimised measure (counter mesh_check; passed when within 1e-3, relative for the 2-norm)");
   }
+};
+
+struct IpoptInfGlobalOptions : WholePathOptions {
+  PathObjective objective = PathObjective::peak;  // peak: max |tau'| (epigraph); sum-squares: ipopt-l2-global's
+
+  static void declare(OptionBinder<IpoptInfGlobalOptions>& b) {
+    declare_shared(b);
+    b.choice("objective", &IpoptInfGlobalOptions::objective,
+             "peak: minimise max |tau'| over the nodes; sum-squares: the old spelling of ipopt-l2-global (the "
+             "sum over nodes of |tau'|^2)",
+             kObjectives);
+  }
+};
+
+struct IpoptL2GlobalOptions : WholePathOptions {
+  static void declare(OptionBinder<IpoptL2GlobalOptions>& b) { declare_shared(b); }
 };
 
 // Positions at the node times from a rollout: cubic Hermite interpolation of (q, q_dot) between the
@@ -110,19 +146,75 @@ MatrixXd carried(const Problem& p, const std::vector<double>& t) {
   return q;
 }
 
-class IpoptInfGlobal final : public PathMethod {
+// The solve both methods share: transcribe, initialise, hand to Ipopt, and read the result back.
+class WholePathIpopt {
  public:
-  using Options = IpoptInfGlobalOptions;
-  static constexpr MethodFamily kFamily = MethodFamily::optimisation;
-  explicit IpoptInfGlobal(const Options& o) : options_(o) {}
+  WholePathIpopt(const WholePathOptions& o, PathObjective objective, const char* name)
+      : options_(o), objective_(objective), name_(name) {}
 
-  PathResult solve(const Problem& p, const PathContext& context) override {
+  // The solve at the options' grid, then (mesh_check) again at twice the intervals from its answer.
+  PathResult solve(const Problem& p, const PathContext& context) const {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    PathResult res = solve_from(p, context, nullptr);
+    if (!options_.mesh_check || res.status != Status::ok || res.trajectory.t.size() < 2) return res;
+    if (context.stop && context.stop->load()) return res;
+    PathContext fine_context = context;
+    if (context.time_limit_s > 0.0) {
+      fine_context.time_limit_s = context.time_limit_s - std::chrono::duration<double>(Clock::now() - start).count();
+      if (fine_context.time_limit_s <= 0.0) return res;
+    }
+    WholePathOptions twice = options_;
+    twice.nodes = 2 * res.counters.at("intervals").get<int>();
+    const PathResult fine = WholePathIpopt(twice, objective_, name_).solve_from(p, fine_context, &res.trajectory);
+    // The change of the measure the method minimises: the peak (absolute, it is normalised), or
+    // the integral of |tau'|^2 (relative).
+    nlohmann::json check = {{"intervals", twice.nodes}, {"status", std::string(to_string(fine.status))}};
+    if (fine.status == Status::ok) {
+      const double coarse_value = measure(p, res.trajectory), fine_value = measure(p, fine.trajectory);
+      const double change = objective_ == PathObjective::peak ? std::abs(fine_value - coarse_value)
+                                                              : std::abs(fine_value - coarse_value) / coarse_value;
+      check["value"] = coarse_value;
+      check["value_2N"] = fine_value;
+      check["change"] = change;
+      check["passed"] = change <= kMeshTolerance;
+    } else {
+      check["message"] = fine.message;
+      check["passed"] = false;
+    }
+    res.counters["mesh_check"] = check;
+    res.events.push_back({0.0, "mesh_check", check});
+    return res;
+  }
+
+ private:
+  // The largest change of the minimised measure from N to 2N intervals that passes the mesh check.
+  static constexpr double kMeshTolerance = 1e-3;
+
+  // What the method minimises, on a trajectory: max |tau'| over its points, or the integral of
+  // |tau'|^2 over time by the trapezoidal rule (the runner's measures).
+  double measure(const Problem& p, const Trajectory& t) const {
+    VectorXd tn(p.robot.dof());
+    double peak = 0.0, integral = 0.0, last = 0.0;
+    for (std::size_t k = 0; k < t.t.size(); ++k) {
+      normalised_torque(p.robot, t.tau.col(static_cast<Eigen::Index>(k)), tn);
+      peak = std::max(peak, tn.cwiseAbs().maxCoeff());
+      const double sq = tn.squaredNorm();
+      if (k > 0) integral += 0.5 * (t.t[k] - t.t[k - 1]) * (sq + last);
+      last = sq;
+    }
+    return objective_ == PathObjective::peak ? peak : integral;
+  }
+
+  // One solve at the options' grid, from `start` (a trajectory to interpolate) when given, else
+  // from the init method's rollout.
+  PathResult solve_from(const Problem& p, const PathContext& context, const Trajectory* start_from) const {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     PathResult res;
     if (!p.robot.planar()) {  // the transcription's derivatives are the planar model's
       res.status = Status::solver_error;
-      res.message = "ipopt-inf-global runs on planar chains only (spatial arms are not transcribed yet)";
+      res.message = std::string(name_) + " runs on planar chains only (spatial arms are not transcribed yet)";
       return res;
     }
     // Between the stages of the set-up, and at every Ipopt iteration: the run's stop and limit.
@@ -141,20 +233,28 @@ class IpoptInfGlobal final : public PathMethod {
       }
       return res;
     };
-    std::unique_ptr<Transcription> tr;
-    try {
-      tr = std::make_unique<Transcription>(p, options_.nodes, options_.objective,
-                                           options_.hessian == HessianKind::exact);
-    } catch (const std::exception& e) {
-      res.status = Status::solver_error;
-      res.message = std::string("transcription: ") + e.what();
-      return res;
-    }
+    // The transcription, with the exact Hessian's structure only when a solve will use it.
+    const auto transcribe = [&](bool exact) {
+      std::unique_ptr<Transcription> t;
+      try {
+        t = std::make_unique<Transcription>(p, options_.nodes, objective_, exact);
+      } catch (const std::exception& e) {
+        res.status = Status::solver_error;
+        res.message = std::string("transcription: ") + e.what();
+      }
+      return t;
+    };
+    std::unique_ptr<Transcription> tr = transcribe(options_.hessian == HessianKind::exact);
+    if (!tr) return res;
 
-    // Initial positions: the requested rollout, then hs-pinv's, then q0 carried along the path.
+    // Initial positions: the trajectory given, else the requested rollout, then hs-pinv's, then q0
+    // carried along the path.
     std::string used = "none";
     Trajectory guess;
-    if (options_.init != "none" && context.rollout_local) {
+    if (start_from) {
+      guess = *start_from;
+      used = "the solve at " + std::to_string((guess.t.size() - 1)) + " intervals";
+    } else if (options_.init != "none" && context.rollout_local) {
       std::vector<std::string> specs{options_.init};
       if (options_.init != "hs-pinv") specs.push_back("hs-pinv");
       for (const std::string& spec : specs) {
@@ -174,9 +274,8 @@ class IpoptInfGlobal final : public PathMethod {
     if (stopped() || out_of_time()) return stop_early("while initialising");
     const MatrixXd q_init = guess.t.size() >= 2 ? sample(p, guess, tr->times()) : carried(p, tr->times());
 
-    NlpProblem nlp = tr->nlp();
-    nlp.x0 = tr->pack(q_init);
-    const double initial_peak = tr->peak(nlp.x0);
+    const VectorXd x0 = tr->pack(q_init);
+    const double initial_peak = tr->peak(x0);
     IpoptSettings st = ipopt_settings(options_);
     st.max_cpu_time = options_.max_cpu_time;
     st.print_level = options_.print_level;
@@ -186,25 +285,53 @@ class IpoptInfGlobal final : public PathMethod {
     st.mu_strategy = "adaptive";
     if (stopped() || out_of_time()) return stop_early("before the solve");
     st.stop = context.stop;
-    if (context.time_limit_s > 0.0) st.max_wall_time = left_s();
-    IpoptSolver solver(st);
-    const IpoptOutcome out = solver.solve(nlp);
+    const auto solve_with = [&](const Transcription& t, int max_iter) {
+      NlpProblem q = t.nlp();
+      q.x0 = x0;
+      st.max_iter = max_iter;
+      if (context.time_limit_s > 0.0) st.max_wall_time = left_s();
+      IpoptSolver solver(st);
+      return solver.solve(q);
+    };
+    std::string hessian_used = options_.hessian == HessianKind::exact ? "exact" : "lbfgs";
+    const int first_cap = options_.hessian == HessianKind::automatic
+                              ? std::min(options_.max_iter, options_.lbfgs_iterations)
+                              : options_.max_iter;
+    IpoptOutcome out = solve_with(*tr, first_cap);
+    int iterations = out.iterations;
+    // auto: L-BFGS did not converge within its share of iterations (a backend failure, the time
+    // limit or an interrupt end the solve as they are): the exact Hessian from the same start.
+    if (options_.hessian == HessianKind::automatic && out.status != Status::ok && out.status != Status::time_limit &&
+        !out.interrupted && !stopped() && !out_of_time()) {
+      res.events.push_back({0.0,
+                            "hessian_fallback",
+                            {{"lbfgs_status", std::string(to_string(out.status))},
+                             {"lbfgs_message", out.message},
+                             {"lbfgs_iterations", out.iterations},
+                             {"lbfgs_objective", out.objective}}});
+      std::unique_ptr<Transcription> exact = transcribe(true);
+      if (!exact) return res;
+      tr = std::move(exact);
+      out = solve_with(*tr, options_.max_iter);
+      iterations += out.iterations;
+      hessian_used = "exact";
+    }
 
     res.status = out.status;
     res.message = "Ipopt: " + out.message;
     if (out.status == Status::time_limit && context.time_limit_s > 0.0)  // Ipopt had what was left of it
       res.message = "the time limit of " + format_number(context.time_limit_s) + " s was reached in the solve (" +
                     res.message + ")";
-    const bool have_x = out.x.size() == nlp.n && out.x.allFinite();
+    const bool have_x = out.x.size() == tr->num_variables() && out.x.allFinite();
     if (have_x)
       res.trajectory = tr->trajectory(out.x);
     else if (res.status == Status::ok)
       res.status = Status::solver_error;
-    res.counters = {{"ipopt_iterations", out.iterations},   {"constraint_violation", out.constraint_violation},
+    res.counters = {{"ipopt_iterations", iterations},       {"constraint_violation", out.constraint_violation},
                     {"objective", out.objective},           {"nodes", tr->intervals() + 1},
                     {"intervals", tr->intervals()},         {"variables", tr->num_variables()},
                     {"constraints", tr->num_constraints()}, {"init", used},
-                    {"initial_peak", initial_peak}};
+                    {"initial_peak", initial_peak},         {"hessian", hessian_used}};
     if (have_x) {
       // Both sides of every breakpoint (the trajectory carries only the right-hand side).
       res.counters["peak_all_points"] = tr->peak(out.x);
@@ -213,14 +340,40 @@ class IpoptInfGlobal final : public PathMethod {
     return res;
   }
 
+  WholePathOptions options_;
+  PathObjective objective_;
+  const char* name_;
+};
+
+class IpoptInfGlobal final : public PathMethod {
+ public:
+  using Options = IpoptInfGlobalOptions;
+  static constexpr MethodFamily kFamily = MethodFamily::optimisation;
+  explicit IpoptInfGlobal(const Options& o) : solver_(o, o.objective, "ipopt-inf-global") {}
+  PathResult solve(const Problem& p, const PathContext& context) override { return solver_.solve(p, context); }
+
  private:
-  Options options_;
+  WholePathIpopt solver_;
+};
+
+class IpoptL2Global final : public PathMethod {
+ public:
+  using Options = IpoptL2GlobalOptions;
+  static constexpr MethodFamily kFamily = MethodFamily::optimisation;
+  explicit IpoptL2Global(const Options& o) : solver_(o, PathObjective::sum_squares, "ipopt-l2-global") {}
+  PathResult solve(const Problem& p, const PathContext& context) override { return solver_.solve(p, context); }
+
+ private:
+  WholePathIpopt solver_;
 };
 
 }  // namespace
 
 RRB_REGISTER_PATH_METHOD(IpoptInfGlobal, "ipopt-inf-global",
-                         "Whole-path infinity-norm torque minimisation by direct transcription (finite "
-                         "differences in q, exact tracking at the nodes), Ipopt with L-BFGS");
+                         "Whole-path infinity-norm torque minimisation (the peak of |tau'| over the path) by direct "
+                         "transcription (finite differences in q, exact tracking at the nodes), Ipopt");
+RRB_REGISTER_PATH_METHOD(IpoptL2Global, "ipopt-l2-global",
+                         "Whole-path 2-norm torque minimisation (the sum over the nodes of |tau'|^2, the whole-path "
+                         "counterpart of hs-min-torque) by direct transcription, Ipopt");
 
 }  // namespace rrb
