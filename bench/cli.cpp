@@ -155,6 +155,7 @@ int cmd_run(const RunArgs& a) {
       const std::lock_guard<std::mutex> hold(writing);
       if (!a.out.empty()) store_detail(a.out, run);
       runs.push_back(std::move(run));
+      assign_optimum_gaps(runs);  // for the table; new_document does it for the file
       if (!a.out.empty()) write_results_file(a.out, new_document(runs));
     }
   done = true;

@@ -27,6 +27,7 @@ rrb_add_test(test_inf_local test_inf_local.cpp)
 rrb_add_test(test_lp_inf_local test_lp_inf_local.cpp)
 rrb_add_test(test_inf_global test_inf_global.cpp)
 rrb_add_test(test_damping test_damping.cpp)
+rrb_add_test(test_optimum_gap test_optimum_gap.cpp)
 # The installed tree and an out-of-tree method (examples/custom-method).
 add_test(NAME install.out_of_tree_method
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

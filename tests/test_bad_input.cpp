@@ -212,7 +212,7 @@ TEST(BadInput, MalformedResultsFilesAreRefused) {
   run_case(dir / "v-missing.json", nlohmann::json{{"runs", nlohmann::json::array({good})}}.dump(),
            "/schema_version: expected this required field");
   run_case(dir / "v-99.json", nlohmann::json{{"schema_version", 99}, {"runs", nlohmann::json::array({good})}}.dump(),
-           "/schema_version: expected an integer in [1, 4]");
+           "/schema_version: expected an integer in [1, 5]");
   EXPECT_GT(n, 0u);
   fs::remove_all(dir);
 }

@@ -62,7 +62,7 @@ TEST_F(Cli, RunWritesTheResultsSchema) {
   ASSERT_EQ(o.status, 0) << o.text;
   EXPECT_NE(o.text.find("| paper-3r | hs-pinv | ok |"), std::string::npos) << o.text;
   const auto j = nlohmann::json::parse(slurp(out));
-  EXPECT_EQ(j["schema_version"], 4);
+  EXPECT_EQ(j["schema_version"], 5);
   for (const char* k : {"git_commit", "date", "compiler", "cxx_flags", "build_type", "cpu_model", "libraries"})
     EXPECT_TRUE(j["provenance"].contains(k)) << k;
   for (const char* k : {"eigen", "ipopt", "nlopt"}) EXPECT_TRUE(j["provenance"]["libraries"].contains(k)) << k;
@@ -74,7 +74,7 @@ TEST_F(Cli, RunWritesTheResultsSchema) {
   EXPECT_FALSE(r.contains("series")) << "series go beside the results file, not into it";
   EXPECT_EQ(r["options"]["min_rcond"], 1e-3);  // defaults recorded
   for (const char* k :
-       {"eps_mean", "eps_max", "beta_mean", "beta_max", "tau_norm_peak", "path_error_max", "path_error_rms", "steps",
+       {"eps_mean", "eps_max", "beta_mean", "beta_max", "tau_norm_peak", "tau_norm_sq_integral", "path_error_max", "path_error_rms", "steps",
         "limit_violations", "joint_limit_nodes", "joint_limit_excursion_max", "time_per_step_us", "time_total_s"})
     EXPECT_TRUE(r["summary"].contains(k)) << k;
   for (const char* k : {"median", "p95", "max"}) EXPECT_TRUE(r["summary"]["time_per_step_us"].contains(k));

@@ -31,7 +31,11 @@ RunRecord full_record() {
   r.repeat = 4;
   r.status = Status::not_converged;
   r.message = "t = 0.1 s: why";
-  r.summary = {0.1, 0.2, 0.3, 0.4, 0.5, 1e-9, 2e-10, 11, 12, 2, 5, 0.125, {1.5, 2.5, 3.5}, 0.25, 0.01, 0.02, 0.03};
+  r.summary = {0.1, 0.2, 0.3, 0.4, 0.5, 0.75, 1e-9, 2e-10, 11, 12, 2, 5, 0.125, {1.5, 2.5, 3.5}, 0.25, 0.01, 0.02, 0.03};
+  r.gap.peak = 1.25;
+  r.gap.peak_optimum = "ipopt-inf-global";
+  r.gap.sum_squares = 1.5;
+  r.gap.sum_squares_optimum = "ipopt-l2-global:nodes=200";
   r.counters = {{"modifications", 3}, {"init", "hs-pinv"}};
   r.events = {{0.05, "plan", {{"pairs", {{0, 1}}}}}, {0.07, "modification", {{"converged", false}}}};
   r.start_optimisation = {{"objective", "beta0"}, {"value_chosen", 0.16}};
@@ -79,6 +83,7 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
                       {s.beta_mean, t.beta_mean},
                       {s.beta_max, t.beta_max},
                       {s.tau_norm_peak, t.tau_norm_peak},
+                      {s.tau_norm_sq_integral, t.tau_norm_sq_integral},
                       {s.path_error_max, t.path_error_max},
                       {s.path_error_rms, t.path_error_rms},
                       {s.joint_limit_excursion_max, t.joint_limit_excursion_max},
@@ -94,6 +99,10 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(s.nodes, t.nodes);
   EXPECT_EQ(s.limit_violations, t.limit_violations);
   EXPECT_EQ(s.joint_limit_nodes, t.joint_limit_nodes);
+  EXPECT_EQ(a.gap.peak, b.gap.peak);
+  EXPECT_EQ(a.gap.sum_squares, b.gap.sum_squares);
+  EXPECT_EQ(a.gap.peak_optimum, b.gap.peak_optimum);
+  EXPECT_EQ(a.gap.sum_squares_optimum, b.gap.sum_squares_optimum);
   EXPECT_EQ(a.counters, b.counters);
   ASSERT_EQ(a.events.size(), b.events.size());
   for (std::size_t i = 0; i < a.events.size(); ++i) {
@@ -219,15 +228,29 @@ TEST_F(Record, ARealRunRoundTripsThroughAFileWithItsDetailBeside) {
   EXPECT_EQ(bare.events_id, r.events_id);
 }
 
-// A record as a file before version 4 holds it, and its JSON: no joint-range measures (read as 0).
-RunRecord record_before_schema_4() {
+// A record as a file before version 5 holds it, and its JSON: no integral of |tau'|^2 (read as 0).
+RunRecord record_before_schema_5() {
   RunRecord r = full_record();
+  r.summary.tau_norm_sq_integral = 0.0;
+  r.gap = OptimumGap{};
+  return r;
+}
+
+void drop_sq_integral(nlohmann::json& run) {
+  run["summary"].erase("tau_norm_sq_integral");
+  run.erase("gap");
+}
+
+// A record as a file before version 4 holds it, and its JSON: no joint-range measures either.
+RunRecord record_before_schema_4() {
+  RunRecord r = record_before_schema_5();
   r.summary.joint_limit_nodes = 0;
   r.summary.joint_limit_excursion_max = 0.0;
   return r;
 }
 
 void drop_joint_ranges(nlohmann::json& run) {
+  drop_sq_integral(run);
   run["summary"].erase("joint_limit_nodes");
   run["summary"].erase("joint_limit_excursion_max");
 }
@@ -314,6 +337,27 @@ TEST_F(Record, SchemaVersionThreeStillReads) {
   }
 }
 
+TEST_F(Record, SchemaVersionFourStillReads) {
+  // Version 4: no integral of |tau'|^2 in the summary (it reads as 0) and no gap; everything else as in 5.
+  const RunRecord r = full_record();
+  nlohmann::json run = run_to_json(r);
+  ASSERT_TRUE(run["summary"].contains("tau_norm_sq_integral"));
+  drop_sq_integral(run);
+  const nlohmann::json doc = {{"schema_version", 4}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
+  const ResultsDocument d = document_from_json(doc, "v4.json");
+  ASSERT_EQ(d.runs.size(), 1u);
+  expect_same(record_before_schema_5(), d.runs[0]);
+  // Version 5 requires it.
+  nlohmann::json v5 = doc;
+  v5["schema_version"] = 5;
+  try {
+    document_from_json(v5, "v5.json");
+    ADD_FAILURE() << "a version-5 summary without tau_norm_sq_integral was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/runs/0/summary/tau_norm_sq_integral") << e.what();
+  }
+}
+
 TEST(RecordJson, DivergedIsAStatusApartFromSolverError) {
   EXPECT_EQ(to_string(Status::diverged), "diverged");
   EXPECT_EQ(status_from_string("diverged"), Status::diverged);
@@ -353,6 +397,11 @@ TEST(RecordJson, RefusalsNameTheField) {
       {"/kind", "remote"},
       {"/summary/joint_limit_nodes", -1},
       {"/summary/joint_limit_excursion_max", -0.5},
+      {"/summary/tau_norm_sq_integral", -1.0},
+      {"/gap/peak", 0.0},
+      {"/gap/sum_squares", "big"},
+      {"/gap/peak_optimum", 3},
+      {"/gap/best", 1.0},
   };
   for (const auto& [pointer, value] : bad) {
     nlohmann::json j = good;

@@ -195,20 +195,26 @@ class RealRuns : public ::testing::Test {
     RunRecord crashed = unmeasured(runs[1], Status::crash, "tma:r=0.4", "the run's process was killed by signal 9");
     crashed.options["r"] = 0.4;
     runs.push_back(crashed);
+    // Both whole-path optima: every ok run gets its gaps to them.
+    for (const char* spec : {"ipopt-inf-global", "ipopt-l2-global"}) runs.push_back(run_spec(p, spec, o));
     dir_ = new fs::path(fresh_dir("real"));
-    write_report(new_document(std::move(runs)), "test.json", dir_->string());
+    doc_ = new ResultsDocument(new_document(std::move(runs)));
+    write_report(*doc_, "test.json", dir_->string());
     md_ = new std::string(read(*dir_ / "index.md"));
   }
   static void TearDownTestSuite() {
     remove_unless_kept(*dir_);
     delete dir_;
     delete md_;
+    delete doc_;
   }
   static fs::path* dir_;
   static std::string* md_;
+  static ResultsDocument* doc_;
 };
 fs::path* RealRuns::dir_ = nullptr;
 std::string* RealRuns::md_ = nullptr;
+ResultsDocument* RealRuns::doc_ = nullptr;
 
 TEST_F(RealRuns, IndexLinksEveryPlotAndEachIsAReadableImage) {
   ASSERT_FALSE(md_->empty());
@@ -232,8 +238,40 @@ TEST_F(RealRuns, CrashedRunIsAFailureInTheTables) {
   const auto across = table_after(*md_, "## Across problems");
   ASSERT_TRUE(across.count("tma:r=0.4"));
   EXPECT_EQ(across.at("tma:r=0.4")[3], "0%");
-  EXPECT_EQ(across.at("tma:r=0.4")[11], "1");  // counted at the penalty
+  EXPECT_EQ(across.at("tma:r=0.4")[13], "1");  // counted at the penalty
   EXPECT_EQ(across.at("tma")[3], "100%");
+}
+
+TEST_F(RealRuns, GapsToTheOptimaInTheTablesAndAPlot) {
+  // The gaps again, from the runs' own summaries: peak over the optimum's peak, integral over the
+  // optimum's integral.
+  const auto& runs = doc_->runs;
+  const auto find = [&](const std::string& label) {
+    for (const RunRecord& r : runs)
+      if (r.label == label) return &r;
+    return static_cast<const RunRecord*>(nullptr);
+  };
+  const RunRecord *inf = find("ipopt-inf-global"), *l2 = find("ipopt-l2-global"), *pinv = find("hs-pinv");
+  ASSERT_TRUE(inf && l2 && pinv);
+  ASSERT_EQ(inf->status, Status::ok) << inf->message;
+  ASSERT_EQ(l2->status, Status::ok) << l2->message;
+  const std::string expected = format_cell(pinv->summary.tau_norm_peak / inf->summary.tau_norm_peak, 3) + " / " +
+                               format_cell(pinv->summary.tau_norm_sq_integral / l2->summary.tau_norm_sq_integral, 3);
+  const auto gaps = table_after(*md_, "## Gap to the optimum");
+  ASSERT_TRUE(gaps.count("hs-pinv")) << md_->substr(md_->find("## Gap to the optimum"), 3000);
+  EXPECT_EQ(gaps.at("hs-pinv")[1], expected);
+  EXPECT_EQ(gaps.at("ipopt-inf-global")[1].substr(0, 4), "1 / ");
+  EXPECT_EQ(gaps.at("tma:r=0.4")[1], "-");  // crashed: no gap
+  // The optima's mesh checks are stated.
+  EXPECT_NE(md_->find("peak ipopt-inf-global (mesh check passed: change"), std::string::npos);
+  // The runs table and the across-problems table (one problem: the geometric mean is the gap).
+  const auto table = table_after(*md_, "## Runs");
+  EXPECT_EQ(table.at("0")[8], expected);
+  const auto across = table_after(*md_, "## Across problems");
+  EXPECT_EQ(across.at("hs-pinv")[8], format_cell(pinv->summary.tau_norm_peak / inf->summary.tau_norm_peak, 3) + " (1)");
+  EXPECT_EQ(across.at("tma:r=0.4")[8], "-");
+  const auto plots = linked_plots(*md_);
+  EXPECT_TRUE(plots.count("gaps"));
 }
 
 TEST_F(RealRuns, PaperTablesBesideThePapersValues) {
@@ -371,11 +409,11 @@ TEST_F(SyntheticSet, ShiftedGeometricMeanWithPenalties) {
   for (const char* label : {"A", "B", "C"}) {
     SCOPED_TRACE(label);
     ASSERT_TRUE(table.count(label));
-    EXPECT_NEAR(std::stod(table.at(label)[9]), sgm[label], 5e-4 * sgm[label]);
-    EXPECT_NEAR(std::stod(table.at(label)[10]), sgm[label] / fastest, 5e-3 * sgm[label] / fastest);
+    EXPECT_NEAR(std::stod(table.at(label)[11]), sgm[label], 5e-4 * sgm[label]);
+    EXPECT_NEAR(std::stod(table.at(label)[12]), sgm[label] / fastest, 5e-3 * sgm[label] / fastest);
   }
-  EXPECT_EQ(table.at("B")[11], "1");
-  EXPECT_EQ(table.at("C")[11], "1");
+  EXPECT_EQ(table.at("B")[13], "1");
+  EXPECT_EQ(table.at("C")[13], "1");
   EXPECT_EQ(table.at("A")[3], "100%");
   EXPECT_EQ(table.at("C")[3], "67%");
   EXPECT_EQ(table.at("C")[7], "2");  // peak over the ok runs
@@ -538,9 +576,9 @@ TEST(Report, PartialRunsDoNotStopTheReport) {
   EXPECT_EQ(table.size(), 7u);  // every run
   EXPECT_EQ(table.at("1")[4], "crash");
   EXPECT_EQ(table.at("1")[5], "-");
-  EXPECT_EQ(table.at("2")[10], "no");  // no series
-  EXPECT_EQ(table.at("3")[10], "no");  // inconsistent: not drawn
-  EXPECT_EQ(table.at("4")[10], "yes");
+  EXPECT_EQ(table.at("2")[11], "no");  // no series
+  EXPECT_EQ(table.at("3")[11], "no");  // inconsistent: not drawn
+  EXPECT_EQ(table.at("4")[11], "yes");
   EXPECT_EQ(table.at("6")[2], "3");  // no dof recorded: the series' joints
   check_plots(dir, linked_plots(md));
   remove_unless_kept(dir);

@@ -25,6 +25,7 @@ const char* kSummaryColumns[] = {"eps_mean",
                                  "beta_mean",
                                  "beta_max",
                                  "tau_norm_peak",
+                                 "tau_norm_sq_integral",
                                  "path_error_max",
                                  "path_error_rms",
                                  "steps",
@@ -64,6 +65,8 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
   header.push_back("status");
   header.push_back("message");
   for (const char* h : kSummaryColumns) header.push_back(h);
+  for (const char* h : {"gap_peak", "gap_peak_optimum", "gap_sum_squares", "gap_sum_squares_optimum"})
+    header.push_back(h);
   for (const char* h : {"cell_key", "suite", "cell_index", "program_version", "timing_comparable"}) header.push_back(h);
   for (const char* p : kProvenance) header.push_back(std::string("provenance.") + p);
   for (std::size_t i = 0; i < header.size(); ++i) o << (i ? "," : "") << csv_field(header[i]);
@@ -83,7 +86,8 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
     const std::size_t summary_at = row.size();
     if (r.measured) {
       for (double v :
-           {s.eps_mean, s.eps_max, s.beta_mean, s.beta_max, s.tau_norm_peak, s.path_error_max, s.path_error_rms})
+           {s.eps_mean, s.eps_max, s.beta_mean, s.beta_max, s.tau_norm_peak, s.tau_norm_sq_integral, s.path_error_max,
+            s.path_error_rms})
         row.push_back(number(v));
       for (int v : {s.steps, s.nodes, s.limit_violations, s.joint_limit_nodes}) row.push_back(std::to_string(v));
       for (double v :
@@ -95,6 +99,10 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
     }
     if (row.size() - summary_at != std::size(kSummaryColumns))
       throw std::logic_error("runs_csv: the summary's values do not match its columns");
+    row.push_back(r.gap.peak ? number(*r.gap.peak) : "");
+    row.push_back(r.gap.peak_optimum);
+    row.push_back(r.gap.sum_squares ? number(*r.gap.sum_squares) : "");
+    row.push_back(r.gap.sum_squares_optimum);
     row.push_back(r.cell ? r.cell->key : "");
     row.push_back(r.cell ? r.cell->suite : "");
     row.push_back(r.cell ? std::to_string(r.cell->index) : "");

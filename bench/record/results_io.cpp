@@ -56,6 +56,7 @@ json summary_to_json(const RunSummary& s) {
           {"beta_mean", s.beta_mean},
           {"beta_max", s.beta_max},
           {"tau_norm_peak", s.tau_norm_peak},
+          {"tau_norm_sq_integral", s.tau_norm_sq_integral},
           {"path_error_max", s.path_error_max},
           {"path_error_rms", s.path_error_rms},
           {"steps", s.steps},
@@ -79,6 +80,8 @@ RunSummary summary_from_json(const JsonField& f, int schema_version) {
   s.beta_mean = f.at("beta_mean").number();
   s.beta_max = f.at("beta_max").number();
   s.tau_norm_peak = f.at("tau_norm_peak").number();
+  // Before 5 the integral of |tau'|^2 was not measured: 0, which no gap is computed from.
+  if (schema_version >= 5) s.tau_norm_sq_integral = f.at("tau_norm_sq_integral").non_negative();
   s.path_error_max = f.at("path_error_max").number();
   s.path_error_rms = f.at("path_error_rms").number();
   s.steps = f.at("steps").integer(0, kMaxInt);
@@ -97,6 +100,34 @@ RunSummary summary_from_json(const JsonField& f, int schema_version) {
   s.time_per_path_s = f.at("time_per_path_s").number();
   s.time_total_s = f.at("time_total_s").number();
   return s;
+}
+
+nlohmann::json gap_to_json(const OptimumGap& g) {
+  json j = json::object();
+  if (g.peak) {
+    j["peak"] = *g.peak;
+    j["peak_optimum"] = g.peak_optimum;
+  }
+  if (g.sum_squares) {
+    j["sum_squares"] = *g.sum_squares;
+    j["sum_squares_optimum"] = g.sum_squares_optimum;
+  }
+  return j;
+}
+
+OptimumGap gap_from_json(const JsonField& f) {
+  if (!f.json().is_object()) f.fail("a gap object {\"peak\", \"peak_optimum\", \"sum_squares\", \"sum_squares_optimum\"}");
+  f.only_keys({"peak", "peak_optimum", "sum_squares", "sum_squares_optimum"});
+  OptimumGap g;
+  if (auto v = f.find("peak")) {
+    g.peak = v->positive();
+    g.peak_optimum = f.at("peak_optimum").string();
+  }
+  if (auto v = f.find("sum_squares")) {
+    g.sum_squares = v->positive();
+    g.sum_squares_optimum = f.at("sum_squares_optimum").string();
+  }
+  return g;
 }
 
 RunKind kind_from(const JsonField& f) {
@@ -243,6 +274,7 @@ json run_to_json(const RunRecord& r) {
             {"status", std::string(to_string(r.status))},
             {"message", r.message}};
   if (r.measured) j["summary"] = summary_to_json(r.summary);
+  if (!r.gap.empty()) j["gap"] = gap_to_json(r.gap);
   j["counters"] = r.counters;
   if (!r.events.empty() || r.events_id.empty()) j["events"] = events_to_json(r.events);  // absent: beside the file
   if (!r.start_optimisation.is_null()) j["start_optimisation"] = r.start_optimisation;
@@ -293,6 +325,7 @@ RunRecord run_from_json(const JsonField& f, int schema_version) {
     r.measured = false;
     if (r.status == Status::ok) f.fail("an ok run with a summary", "an ok run without one");
   }
+  if (auto v = f.find("gap"); v && schema_version >= 5) r.gap = gap_from_json(*v);
   if (auto v = f.find("counters")) {
     if (!v->json().is_object()) v->fail("an object of counters");
     r.counters = v->json();
@@ -331,6 +364,7 @@ ResultsDocument new_document(std::vector<RunRecord> runs) {
   d.schema_version = kSchemaVersion;
   d.provenance = provenance();
   d.runs = std::move(runs);
+  assign_optimum_gaps(d.runs);
   return d;
 }
 

@@ -8,7 +8,8 @@
 // that has them names them by id, and they are the files F.series/ID.json and F.events/ID.json
 // beside it (written by store_detail), so that a results file stays small and a report finds the
 // detail when it is there. Schema versions 1 (the field "solver" where 2 has "method", series and
-// events inline), 2 (events inline) and 3 (no joint-range measures) are still read.
+// events inline), 2 (events inline), 3 (no joint-range measures) and 4 (no integral of |tau'|^2)
+// are still read.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -24,7 +25,9 @@ namespace rrb {
 // 3: events in a folder beside the file too (1, 2: inline).
 // 4: the summary's joint_limit_nodes and joint_limit_excursion_max (absent before: read as 0), and
 //    the status "diverged" (filed as solver_error before).
-inline constexpr int kSchemaVersion = 4;
+// 5: the summary's tau_norm_sq_integral (absent before: read as 0) and each run's gap to the
+//    problem's optimum, "gap" (absent before: no gap).
+inline constexpr int kSchemaVersion = 5;
 inline constexpr int kOldestSchemaVersion = 1;
 
 // One run as JSON, with the series and events the record holds (a run passed between processes

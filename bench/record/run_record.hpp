@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/record/optimum_gap.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -30,6 +31,7 @@ struct TimingSummary {
 struct RunSummary {
   double eps_mean = 0.0, eps_max = 0.0, beta_mean = 0.0, beta_max = 0.0;
   double tau_norm_peak = 0.0;                         // max over nodes and joints of |tau'|
+  double tau_norm_sq_integral = 0.0;                  // s: integral over time of |tau'|^2 (trapezoidal, over the nodes)
   double path_error_max = 0.0, path_error_rms = 0.0;  // m
   int steps = 0;                                      // integration steps taken
   int nodes = 0;                                      // nodes measured (steps + 1 for a finished run)
@@ -72,6 +74,7 @@ struct RunRecord {
   std::string message;
   bool measured = true;  // false: the run produced no measurement (a crashed or killed cell); summary is empty
   RunSummary summary;
+  OptimumGap gap;  // to the problem's whole-path optima, when the runs beside it have them (optimum_gap.hpp)
   nlohmann::json counters = nlohmann::json::object();
   EventLog events;                    // empty when there were none (or they are stored and not loaded)
   std::string events_id;              // set when the events are stored beside the results file

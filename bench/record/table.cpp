@@ -13,23 +13,30 @@ std::string range_cell(const RunSummary& s) {
   return std::to_string(s.joint_limit_nodes) + " (" + format_cell(s.joint_limit_excursion_max, 3) + ")";
 }
 
+// The gaps to the problem's optima (peak / 2-norm), "-" for one there is none for.
+std::string gap_cell(const OptimumGap& g) {
+  if (g.empty()) return "-";
+  const auto one = [](const std::optional<double>& v) { return v ? format_cell(*v, 3) : std::string("-"); };
+  return one(g.peak) + " / " + one(g.sum_squares);
+}
+
 }  // namespace
 
 std::string markdown_table(const std::vector<RunRecord>& runs) {
   std::ostringstream o;
-  o << "| problem | method | status | eps mean | beta mean | peak abs(tau') | limit viol. | range viol. (max) "
-       "| path err max (m) | us/step median | us/step p95 | run (s) |\n"
-    << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  o << "| problem | method | status | eps mean | beta mean | peak abs(tau') | gap peak / sq | limit viol. "
+       "| range viol. (max) | path err max (m) | us/step median | us/step p95 | run (s) |\n"
+    << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const RunRecord& r : runs) {
     o << "| " << r.problem << " | " << (r.label.empty() ? r.method : r.label)
       << (r.kind == RunKind::whole_path ? " (whole path)" : "") << " | " << to_string(r.status) << " | ";
     if (!r.measured) {  // a suite cell that crashed or was killed measured nothing
-      o << "- | - | - | - | - | - | - | - | - |\n";
+      o << "- | - | - | - | - | - | - | - | - | - |\n";
       continue;
     }
     const RunSummary& s = r.summary;
     o << format_cell(s.eps_mean) << " | " << format_cell(s.beta_mean) << " | " << format_cell(s.tau_norm_peak) << " | "
-      << s.limit_violations << " | " << range_cell(s) << " | " << format_cell(s.path_error_max, 3) << " | "
+      << gap_cell(r.gap) << " | " << s.limit_violations << " | " << range_cell(s) << " | " << format_cell(s.path_error_max, 3) << " | "
       << format_cell(s.time_per_step.median_us, 3) << " | " << format_cell(s.time_per_step.p95_us, 3) << " | "
       << format_cell(s.time_total_s, 3) << " |\n";
   }

@@ -175,7 +175,10 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
         "when the run records a limit (a suite cell's `time_limit_s`), otherwise "
      << format_cell(kPenaltyFactor)
      << " times the worst time per step of an ok run on that problem (of any problem when "
-        "none succeeded there). x fastest: that mean over the smallest of the column.\n\n";
+        "none succeeded there). x fastest: that mean over the smallest of the column. Gap peak and gap sq: the "
+        "geometric mean, over the problems with a whole-path optimum, of the ok runs' peak abs(tau') over the "
+        "optimal peak (ipopt-inf-global) and integral of abs(tau')^2 over the optimal integral (ipopt-l2-global), "
+        "with the number of problems in brackets; 1 is the optimum (section Gap to the optimum).\n\n";
   std::map<std::string, double> sgm;
   std::map<std::string, int> penalised;
   bool all_comparable = true;
@@ -192,12 +195,17 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
   double fastest = kInf;
   for (const auto& [label, v] : sgm)
     if (std::isfinite(v)) fastest = std::min(fastest, v);
-  md << "| method | problems | ok | success | diverged | solver error | mean beta | peak abs(tau') | max path err (m) "
-        "| time/step SGM (us) | x fastest | failures at penalty |\n"
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << "| method | problems | ok | success | diverged | solver error | mean beta | peak abs(tau') | gap peak (GM) "
+        "| gap sq (GM) | max path err (m) | time/step SGM (us) | x fastest | failures at penalty |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  // A geometric mean of gaps and the number of problems it is over ("-" for none).
+  const auto gap_cell = [](const std::vector<double>& g) {
+    return g.empty() ? std::string("-") : format_cell(geometric_mean(g), 3) + " (" + std::to_string(g.size()) + ")";
+  };
   for (const auto& [label, by_problem] : table) {
     int ok = 0, beta_n = 0, diverged = 0, faults = 0;
     double beta_sum = 0, peak = kNaN, err = kNaN;
+    std::vector<double> gap_peak, gap_sq;
     for (const auto& [key, r] : by_problem) {
       diverged += r->record->status == Status::diverged ? 1 : 0;
       faults += r->record->status == Status::solver_error ? 1 : 0;
@@ -208,13 +216,16 @@ void across_table(Report& rep, const RunTable& table, const std::vector<Run>& ru
         ++beta_n;
       }
       if (std::isfinite(r->peak)) peak = std::isfinite(peak) ? std::max(peak, r->peak) : r->peak;
+      if (std::isfinite(r->gap_peak)) gap_peak.push_back(r->gap_peak);
+      if (std::isfinite(r->gap_sum_squares)) gap_sq.push_back(r->gap_sum_squares);
       if (std::isfinite(r->path_error_max))
         err = std::isfinite(err) ? std::max(err, r->path_error_max) : r->path_error_max;
     }
     const double n = static_cast<double>(by_problem.size());
     md << "| " << cell_text(label) << " | " << by_problem.size() << " | " << ok << " | "
        << format_fixed(100.0 * ok / n, 0) << "% | " << diverged << " | " << faults << " | "
-       << format_cell(beta_n ? beta_sum / beta_n : kNaN) << " | " << format_cell(peak) << " | " << format_cell(err, 3)
+       << format_cell(beta_n ? beta_sum / beta_n : kNaN) << " | " << format_cell(peak) << " | " << gap_cell(gap_peak)
+       << " | " << gap_cell(gap_sq) << " | " << format_cell(err, 3)
        << " | " << format_cell(sgm[label]) << " | " << format_cell(sgm[label] / fastest, 3) << " | " << penalised[label]
        << " |\n";
   }

@@ -54,12 +54,13 @@ void section_overview(Report& rep, const ResultsDocument& doc, const std::string
     md << "**" << not_comparable << " runs ran beside other cells (`timing_comparable: false`): their times per step "
        << "are not comparable with each other or with serial runs.**\n\n";
   md << "## Runs\n\n"
-     << "| # | problem | dof | method | status | eps mean | beta mean | peak abs(tau') | path err max (m) "
-        "| us/step median | series | message |\n|---:|---|---:|---|---|---:|---:|---:|---:|---:|---|---|\n";
+     << "| # | problem | dof | method | status | eps mean | beta mean | peak abs(tau') | gap peak / sq "
+        "| path err max (m) | us/step median | series | message |\n"
+        "|---:|---|---:|---|---|---:|---:|---:|---:|---:|---:|---|---|\n";
   for (const Run& r : runs) {
     md << "| " << r.index << " | " << cell_text(r.problem()) << " | " << (r.dof ? std::to_string(r.dof) : "-") << " | "
        << cell_text(r.display) << " | " << cell_text(r.status) << " | " << format_cell(r.eps_mean) << " | "
-       << format_cell(r.beta_mean) << " | " << format_cell(r.peak) << " | " << format_cell(r.path_error_max, 3) << " | "
+       << format_cell(r.beta_mean) << " | " << format_cell(r.peak) << " | " << gap_text(r) << " | " << format_cell(r.path_error_max, 3) << " | "
        << format_cell(r.time_us, 3) << " | " << (r.has_series ? "yes" : "no") << " | " << cell_text(r.record->message)
        << " |\n";
   }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
 #include "bench/record/atomic_file.hpp"
 #include "bench/report/sections.hpp"
@@ -63,6 +64,8 @@ std::vector<Run> derive_runs(const ResultsDocument& doc) {
       r.time_us = s.time_per_step.median_us;
       r.steps = s.steps;
     }
+    if (rec.gap.peak) r.gap_peak = *rec.gap.peak;
+    if (rec.gap.sum_squares) r.gap_sum_squares = *rec.gap.sum_squares;
     if (rec.cell && rec.cell->time_limit_s > 0)
       r.time_limit_s = rec.cell->time_limit_s;
     else if (const auto it = rec.options.find("time_limit_s");
@@ -129,6 +132,13 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+double geometric_mean(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
+  double sum = 0;
+  for (double x : v) sum += std::log(x);
+  return std::exp(sum / static_cast<double>(v.size()));
+}
+
 json default_options(const std::string& method) {
   try {
     return method_registry().make(method, {}).options;
@@ -167,6 +177,7 @@ void write_report(const ResultsDocument& document, const std::string& results_na
   const std::vector<Sweep> sweeps = find_sweeps(runs);
   section_overview(rep, document, results_name, runs);
   section_across_problems(rep, runs);
+  section_gaps(rep, runs);
   section_scaling(rep, runs);
   section_paper_tables(rep, runs, sweeps);  // TMA's: the paper's Tables 1 and 2 and Table 2's figure
   section_sweeps(rep, sweeps);

@@ -1,6 +1,6 @@
 // What the report's sections share (private to bench/report/): the runs with what the report
 // derives from each record, the report being written, formatting, and the per-method styles.
-// Each section is one file: overview.cpp, across_problems.cpp, scaling.cpp, sweeps.cpp,
+// Each section is one file: overview.cpp, across_problems.cpp, gaps.cpp, scaling.cpp, sweeps.cpp,
 // histories.cpp, paper_tables.cpp; report.cpp calls them in order.
 #pragma once
 
@@ -36,6 +36,7 @@ struct Run {
   std::string family;       // the method's family from the registry ("other" when not registered)
   bool ok = false, optimised_start = false;
   double eps_mean = kNaN, beta_mean = kNaN, peak = kNaN, path_error_max = kNaN, time_us = kNaN, steps = kNaN;
+  double gap_peak = kNaN, gap_sum_squares = kNaN;  // to the problem's optima (RunRecord::gap), when there are any
   double time_limit_s = kNaN;  // the cell's (or run's) wall-clock limit, when recorded
   bool has_series = false;     // the series is there and consistent (one entry a node everywhere)
   bool has_events = true;      // false: the events are stored beside the results file and were not found
@@ -63,6 +64,7 @@ std::string count(std::size_t n, const std::string& noun);   // "1 problem", "3 
 std::string option_text(const nlohmann::json& v);
 std::string slug(const std::string& s);  // [A-Za-z0-9.-_] only, at most 60 characters
 double median(std::vector<double> v);
+double geometric_mean(const std::vector<double>& v);  // of positive values; NaN for none
 
 // Every option value of a method with its defaults, from the registry; empty when unknown.
 nlohmann::json default_options(const std::string& method);
@@ -128,11 +130,14 @@ struct Sweep {
 std::vector<Sweep> find_sweeps(const std::vector<Run>& runs);
 std::string sweep_title(const Sweep& s);
 std::string line_title(const Sweep& s, const SweepLine& l);
+// A run's gaps to the optima, "peak / sq" ("-" for none).
+std::string gap_text(const Run& r);
 
 // The sections, in the order of index.md.
 void section_overview(Report& rep, const ResultsDocument& doc, const std::string& results_name,
                       const std::vector<Run>& runs);
 void section_across_problems(Report& rep, const std::vector<Run>& runs);
+void section_gaps(Report& rep, const std::vector<Run>& runs);
 void section_scaling(Report& rep, const std::vector<Run>& runs);
 void section_paper_tables(Report& rep, const std::vector<Run>& runs, const std::vector<Sweep>& sweeps);
 void section_sweeps(Report& rep, const std::vector<Sweep>& sweeps);

@@ -1,6 +1,8 @@
 // Sweeps: runs of one method on one problem that differ in exactly one numeric option, as a table
-// and a plot of tracking against load sharing. Generic: no method is named here.
+// and a plot of tracking, load sharing and peak load against the option. Generic: no method is
+// named here.
 #include <algorithm>
+#include <cmath>
 
 #include "bench/report/sections.hpp"
 
@@ -26,38 +28,44 @@ void sweep_figure(Report& rep, const Sweep& s) {
   Figure f;
   f.name = rep.unique("sweep-" + slug(s.problem) + "-" + slug(s.method) + "-" + slug(s.option));
   f.title = sweep_title(s) + " (ok runs)";
-  f.width = 1200;
+  f.width = 1500;
   f.height = 520;
-  f.cols = 2;
-  Panel err, beta;
+  f.cols = 3;
+  Panel err, beta, peak;
   err.title = "max path error";
   err.ylabel = "max |f(q) - X_des| (m)";
   err.logy = 10;
   beta.title = "mean deviation index beta";
   beta.ylabel = "mean beta (1)";
+  peak.title = "peak abs(tau')";
+  peak.ylabel = "max |tau'| over the path (1)";
+  peak.logy = 10;
+  peak.lines.push_back({"", "", "1", "", "lines lw 1 lc rgb '#888888' dt 2"});  // the torque limit
   bool clamped = false;
-  for (Panel* p : {&err, &beta}) {
+  for (Panel* p : {&err, &beta, &peak}) {
     p->xlabel = s.option + (use_log_x(s) ? " (log scale)" : "");
     p->logx = use_log_x(s) ? 10 : 0;
   }
   std::size_t i = 0;
   for (const auto& line : s.lines) {
-    std::vector<double> x, e, b;
+    std::vector<double> x, e, b, pk;
     for (const auto& [v, r] : line.points)
       if (r->ok) {
         x.push_back(v);
         clamped = clamped || r->path_error_max <= 0;
         e.push_back(std::max(r->path_error_max, kPathErrorFloor));
         b.push_back(r->beta_mean);
+        pk.push_back(r->peak);
       }
     if (x.empty()) {
       ++i;
       continue;
     }
     const std::string file = f.name + "-" + std::to_string(i) + ".dat";
-    gnuplot::write_data(rep.data(file), {"option", "path_error_max_m", "beta_mean"}, {x, e, b});
+    gnuplot::write_data(rep.data(file), {"option", "path_error_max_m", "beta_mean", "peak"}, {x, e, b, pk});
     err.lines.push_back({file, "1:2", "", line_title(s, line), line_style(i, "linespoints")});
     beta.lines.push_back({file, "1:3", "", line_title(s, line), line_style(i, "linespoints")});
+    peak.lines.push_back({file, "1:4", "", line_title(s, line), line_style(i, "linespoints")});
     ++i;
   }
   if (err.lines.empty()) {
@@ -65,9 +73,10 @@ void sweep_figure(Report& rep, const Sweep& s) {
     return;
   }
   if (clamped) err.title += " (zeros drawn at " + format_cell(kPathErrorFloor) + " m)";
-  f.panels = {err, beta};
-  rep.figure(f, "How tracking (left) and load sharing (right) trade off as " + cell_text(s.option) +
-                    " changes; lower is better in both panels.");
+  f.panels = {err, beta, peak};
+  rep.figure(f, "How tracking (left), load sharing (middle) and the peak load (right; the dashed line is the "
+                "torque limit) change with " +
+                    cell_text(s.option) + "; lower is better in every panel.");
 }
 
 }  // namespace
@@ -128,6 +137,12 @@ std::vector<Sweep> find_sweeps(const std::vector<Run>& runs) {
 
 std::string sweep_title(const Sweep& s) { return s.problem + ", " + s.method + " over " + s.option; }
 
+std::string gap_text(const Run& r) {
+  if (!std::isfinite(r.gap_peak) && !std::isfinite(r.gap_sum_squares)) return "-";
+  const auto one = [](double v) { return std::isfinite(v) ? format_cell(v, 3) : std::string("-"); };
+  return one(r.gap_peak) + " / " + one(r.gap_sum_squares);
+}
+
 std::string line_title(const Sweep& s, const SweepLine& l) { return l.fixed.empty() ? s.method : l.fixed; }
 
 void section_sweeps(Report& rep, const std::vector<Sweep>& sweeps) {
@@ -138,13 +153,13 @@ void section_sweeps(Report& rep, const std::vector<Sweep>& sweeps) {
         "compared). Plots use the ok runs; the tables list every run.\n\n";
   for (const Sweep& s : sweeps) {
     md << "### " << cell_text(sweep_title(s), 200) << "\n\n| " << cell_text(s.option)
-       << " | other options | status | path err max (m) | mean beta | peak abs(tau') |\n"
-       << "|---:|---|---|---:|---:|---:|\n";
+       << " | other options | status | path err max (m) | mean beta | peak abs(tau') | gap peak / sq |\n"
+       << "|---:|---|---|---:|---:|---:|---:|\n";
     for (const auto& line : s.lines)
       for (const auto& [v, r] : line.points)
         md << "| " << format_cell(v, 6) << " | " << cell_text(line.fixed.empty() ? "-" : line.fixed) << " | "
            << cell_text(r->status) << " | " << format_cell(r->path_error_max, 3) << " | " << format_cell(r->beta_mean)
-           << " | " << format_cell(r->peak) << " |\n";
+           << " | " << format_cell(r->peak) << " | " << gap_text(*r) << " |\n";
     md << "\n";
     sweep_figure(rep, s);
   }

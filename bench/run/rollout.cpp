@@ -39,6 +39,11 @@ class NodeMeter {
     const double pk = peak(tau);
     const double eps = load_mean(tau_norm_), beta = load_deviation(tau_norm_);
     const double err = (x - x_des).norm();
+    // The integral of |tau'|^2 over time, by the trapezoidal rule over the nodes measured.
+    const double sq = tau_norm_.squaredNorm();
+    if (sum.nodes > 0) sum.tau_norm_sq_integral += 0.5 * (t - t_prev_) * (sq + sq_prev_);
+    t_prev_ = t;
+    sq_prev_ = sq;
     eps_sum_ += eps;
     beta_sum_ += beta;
     err2_sum_ += err * err;
@@ -93,6 +98,7 @@ class NodeMeter {
   VectorXd tau_norm_;
   bool ranges_;  // the robot has joint position ranges (a spatial arm; a planar chain has none)
   double eps_sum_ = 0.0, beta_sum_ = 0.0, err2_sum_ = 0.0;
+  double t_prev_ = 0.0, sq_prev_ = 0.0;  // the last node's time and |tau'|^2
 };
 
 }  // namespace

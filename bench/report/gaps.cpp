@@ -1,0 +1,125 @@
+// Gap to the optimum: per problem with a whole-path optimum, every ok run's peak abs(tau') over the
+// optimal peak and integral of abs(tau')^2 over the optimal integral (RunRecord::gap), as a table
+// and as one figure of both gaps against the problem.
+#include <algorithm>
+#include <cmath>
+
+#include "bench/report/sections.hpp"
+
+namespace rrb::report {
+
+void section_gaps(Report& rep, const std::vector<Run>& runs) {
+  const bool any = std::any_of(runs.begin(), runs.end(), [](const Run& r) {
+    return std::isfinite(r.gap_peak) || std::isfinite(r.gap_sum_squares);
+  });
+  if (!any) return;
+  // The problems that have gaps, in the order of their first run, and the methods run on them.
+  const ProblemList all = problems_of(runs);
+  std::vector<std::string> keys;
+  for (const std::string& key : all.keys)
+    if (std::any_of(runs.begin(), runs.end(), [&](const Run& r) {
+          return r.problem_key == key && (std::isfinite(r.gap_peak) || std::isfinite(r.gap_sum_squares));
+        }))
+      keys.push_back(key);
+  std::vector<std::string> labels;
+  for (const Run& r : runs)
+    if (std::find(keys.begin(), keys.end(), r.problem_key) != keys.end() &&
+        std::find(labels.begin(), labels.end(), r.label()) == labels.end())
+      labels.push_back(r.label());
+  const auto run_of = [&](const std::string& label, const std::string& key) -> const Run* {
+    for (const Run& r : runs)
+      if (r.label() == label && r.problem_key == key) return &r;
+    return nullptr;
+  };
+  // The optimum each problem's gaps are relative to, with its mesh check (N against 2N intervals).
+  const auto optimum_of = [&](const std::string& key, bool peak) {
+    std::string label;
+    for (const Run& r : runs)
+      if (r.problem_key == key) {
+        const std::string& o = peak ? r.record->gap.peak_optimum : r.record->gap.sum_squares_optimum;
+        if (!o.empty()) {
+          label = o;
+          break;
+        }
+      }
+    if (label.empty()) return std::string("none");
+    std::string text = cell_text(label);
+    if (const Run* r = run_of(label, key)) {
+      const auto it = r->record->counters.find("mesh_check");
+      if (it != r->record->counters.end() && it->is_object() && it->contains("passed")) {
+        const auto& c = *it;
+        text += c.at("passed") == true ? " (mesh check passed" : " (mesh check FAILED";
+        if (c.contains("change") && c.at("change").is_number())
+          text += ": change " + format_cell(c.at("change").get<double>(), 2) + " at " +
+                  option_text(c.value("intervals", nlohmann::json())) + " intervals";
+        else if (c.contains("status"))
+          text += ": the solve at 2N ended " + cell_text(option_text(c.at("status")));
+        text += ")";
+      }
+    }
+    return text;
+  };
+
+  auto& md = rep.md;
+  md << "## Gap to the optimum\n\n"
+     << "How far each method is from the best possible on the problem: its peak abs(tau') over the optimal peak "
+        "(the whole-path infinity-norm optimum, ipopt-inf-global) and its integral of abs(tau')^2 over the optimal "
+        "integral (the whole-path 2-norm optimum, ipopt-l2-global), each cell `peak / sq`. 1 is the optimum; a "
+        "local method can fall a little below 1, since an optimum constrains its torques at its own nodes only, "
+        "and a method far below 1 shows an optimum that stopped at a poorer local solution. Ok runs only; a "
+        "dash: no ok run, or no optimum of that kind on the problem. The mesh check of an optimum solves it again "
+        "at twice the intervals and passes when the minimised measure changes by at most 1e-3 (relative for the "
+        "integral).\n\n"
+     << "| method |";
+  for (std::size_t i = 0; i < keys.size(); ++i) md << " " << i + 1 << ": " << cell_text(all.names.at(keys[i]), 40) << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < keys.size(); ++i) md << "---:|";
+  md << "\n";
+  for (const std::string& label : labels) {
+    md << "| " << cell_text(label) << " |";
+    for (const std::string& key : keys) {
+      const Run* r = run_of(label, key);
+      md << " " << (r ? gap_text(*r) : std::string("-")) << " |";
+    }
+    md << "\n";
+  }
+  md << "\nThe optima: ";
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    md << (i ? "; " : "") << i + 1 << ": peak " << optimum_of(keys[i], true) << ", sq " << optimum_of(keys[i], false);
+  md << ".\n\n";
+
+  gnuplot::Figure f;
+  f.name = rep.unique("gaps");
+  f.title = "Gap to the optimum, by problem";
+  f.width = 1200;
+  f.height = 560;
+  f.cols = 2;
+  const double right = static_cast<double>(keys.size()) + 0.5;
+  for (const bool peak : {true, false}) {
+    gnuplot::Panel p;
+    p.title = peak ? "peak abs(tau') / optimal peak" : "integral of abs(tau')^2 / optimal integral";
+    p.xlabel = "problem (numbered as in the table)";
+    p.ylabel = peak ? "gap in peak" : "gap in integral of squares";
+    p.logy = 10;
+    p.settings = {"set xrange [0.5:" + format_cell(right, 6) + "]", "set xtics 1", "set key outside right top"};
+    for (const std::string& label : labels) {
+      std::vector<double> x, y;
+      for (std::size_t i = 0; i < keys.size(); ++i) {
+        const Run* r = run_of(label, keys[i]);
+        x.push_back(static_cast<double>(i + 1));
+        y.push_back(r ? (peak ? r->gap_peak : r->gap_sum_squares) : kNaN);
+      }
+      if (std::none_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); })) continue;
+      const std::string file = f.name + "-" + (peak ? "peak-" : "sq-") + std::to_string(p.lines.size()) + ".dat";
+      gnuplot::write_data(rep.data(file), {"problem", "gap"}, {x, y});
+      p.lines.push_back({file, "1:2", "", peak ? label : "", rep.styles.of(label, "linespoints")});
+    }
+    p.lines.push_back({"", "", "1", "", "lines lw 1 lc rgb '#777777' dt 2"});  // the optimum
+    f.panels.push_back(p);
+  }
+  rep.figure(f,
+             "Each method's gaps on every problem with an optimum (log scale; the dashed line is the optimum). Lower "
+             "is better; a point missing is a run that did not finish.");
+}
+
+}  // namespace rrb::report
