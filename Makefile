@@ -24,7 +24,8 @@ run: build
 	$(RRBENCH) suite paper --rerun --out results/latest.json
 
 # Regenerates what results/ holds from the code as it is: the paper and baselines suites, their
-# report (results/report/index.md and plots), the paper note, and the README's headline table. The
+# report (results/report/index.md and plots), the paper note, and the README's headline table and
+# gap table (the baselines' gaps to the optima). The
 # damping suite runs its cells in parallel: its figures are statuses, loads and torques, not times.
 results: build
 	$(RRBENCH) suite paper --rerun --out results/paper.json > results/paper-table.md
@@ -34,6 +35,7 @@ results: build
 	$(RRBENCH) report results/paper.json results/baselines.json results/damping.json --out results/report
 	$(RRBENCH) paper-note --out results/paper-3r.md
 	bash scripts/readme-table.sh results/paper-table.md README.md
+	bash scripts/readme-gaps.sh $(RRBENCH) results/baselines.json README.md
 
 # Time per step against the number of joints: the scaling suite and its report (README, Performance).
 scaling: build

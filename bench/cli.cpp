@@ -116,7 +116,7 @@ int cmd_run(const RunArgs& a) {
   const auto say_interrupted = [&] {
     std::cout << markdown_table(runs) << std::flush;
     std::cerr << "\ninterrupted: " << runs.size() << " of " << total << " runs finished"
-              << (a.out.empty() ? "" : " and written to " + a.out) << "\n";
+              << (a.out.empty() || runs.empty() ? "" : " and written to " + a.out) << "\n";
   };
   // The interrupt's backstop: a run in flight that has not stopped a second after the signal (a
   // method without a stop check, or a solver inside one long call, such as MUMPS analysing a large

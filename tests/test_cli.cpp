@@ -321,6 +321,7 @@ TEST_F(Cli, InterruptAbandonsTheRunInFlightPromptly) {
     EXPECT_EQ(s.status, 130) << args << "\n" << s.text;
     EXPECT_LT(s.seconds, 10.0) << args;
     EXPECT_NE(s.text.find("interrupted: 0 of 1 runs finished"), std::string::npos) << args << "\n" << s.text;
+    EXPECT_EQ(s.text.find("written to"), std::string::npos) << "nothing was: " << s.text;
     EXPECT_FALSE(fs::exists(out)) << args;  // the run in flight is not a result
     EXPECT_FALSE(fs::exists(out.string() + ".lock")) << args;
     EXPECT_TRUE(no_temporaries(dir_));

@@ -49,6 +49,7 @@ TEST(OptimumGap, EachProblemsLowestOkOptimumIsTheReference) {
   };
   EXPECT_EQ(optimum_kind(runs[1]), OptimumKind::peak);
   EXPECT_EQ(optimum_kind(runs[3]), OptimumKind::none);
+  EXPECT_EQ(optimum_objective(runs[3]), OptimumKind::peak) << "not ok, but an optimum's method";
   EXPECT_EQ(optimum_kind(runs[4]), OptimumKind::sum_squares);
   EXPECT_EQ(optimum_kind(runs[5]), OptimumKind::sum_squares);
   EXPECT_EQ(optimum_kind(runs[0]), OptimumKind::none);

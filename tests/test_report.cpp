@@ -261,7 +261,7 @@ TEST_F(RealRuns, GapsToTheOptimaInTheTablesAndAPlot) {
   ASSERT_TRUE(gaps.count("hs-pinv")) << md_->substr(md_->find("## Gap to the optimum"), 3000);
   EXPECT_EQ(gaps.at("hs-pinv")[1], expected);
   EXPECT_EQ(gaps.at("ipopt-inf-global")[1].substr(0, 4), "1 / ");
-  EXPECT_EQ(gaps.at("tma:r=0.4")[1], "-");  // crashed: no gap
+  EXPECT_EQ(gaps.at("tma:r=0.4")[1], "crash");  // no gap: the status says why
   // The optima's mesh checks are stated.
   EXPECT_NE(md_->find("peak ipopt-inf-global (mesh check passed: change"), std::string::npos);
   // The runs table and the across-problems table (one problem: the geometric mean is the gap).
@@ -470,6 +470,39 @@ TEST_F(SyntheticSet, ScalingExponentIsTheLogLogSlope) {
   for (const char* stem : {"profile-time", "profile-peak", "scaling-time-per-step"})
     EXPECT_TRUE(plots.count(stem)) << stem;
   check_plots(*dir_, plots);
+}
+
+// An optimum that did not finish leaves its problem without a gap of that kind, and the report says
+// which and why; a problem whose optimum finished gets its gaps as before.
+TEST(Report, OptimaThatFailedAreListedWithTheirReason) {
+  std::vector<RunRecord> runs;
+  const auto add = [&](const std::string& problem, const std::string& method, Status status, double peak,
+                       const std::string& message = "") {
+    RunRecord r = synthetic_record(problem, 7, method, status);
+    r.kind = method.find("global") != std::string::npos ? RunKind::whole_path : RunKind::local;
+    r.message = message;
+    r.summary.tau_norm_peak = peak;
+    r.summary.tau_norm_sq_integral = peak * peak;
+    r.summary.steps = 100;
+    runs.push_back(r);
+  };
+  add("arm", "hs-pinv", Status::ok, 0.8);
+  add("arm", "ipopt-inf-global", Status::solver_error, 0.0, "ipopt-inf-global runs on planar chains only");
+  add("flat", "hs-pinv", Status::ok, 0.9);
+  add("flat", "ipopt-inf-global", Status::ok, 0.6);
+  const fs::path dir = fresh_dir("failed-optima");
+  write_report(new_document(std::move(runs)), "optima.json", dir.string());
+  const std::string md = read(dir / "index.md");
+  const auto failed = table_after(md, "Optimum runs that did not finish");
+  ASSERT_TRUE(failed.count("arm")) << md;
+  EXPECT_EQ(failed.at("arm")[2], "solver_error");
+  EXPECT_EQ(failed.at("arm")[3], "ipopt-inf-global runs on planar chains only");
+  const auto gaps = table_after(md, "## Gap to the optimum");
+  ASSERT_TRUE(gaps.count("hs-pinv"));
+  EXPECT_EQ(gaps.at("hs-pinv").size(), 2u) << "one problem with an optimum: flat";
+  EXPECT_EQ(gaps.at("hs-pinv")[1], format_cell(0.9 / 0.6, 3) + " / -");
+  EXPECT_TRUE(linked_plots(md).count("gaps"));  // (one point a line: too few pixels for check_plots)
+  remove_unless_kept(dir);
 }
 
 // A run that ended early still measured the cost of its steps: it counts in the scaling fit (and is

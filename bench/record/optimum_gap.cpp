@@ -25,12 +25,16 @@ void keep_lowest(std::optional<Reference>& ref, double value, const std::string&
 
 }  // namespace
 
-OptimumKind optimum_kind(const RunRecord& r) {
-  if (r.status != Status::ok || !r.measured) return OptimumKind::none;
+OptimumKind optimum_objective(const RunRecord& r) {
   if (r.method == "ipopt-l2-global") return OptimumKind::sum_squares;
   if (r.method == "ipopt-inf-global")
     return objective_of(r) == "sum-squares" ? OptimumKind::sum_squares : OptimumKind::peak;
   return OptimumKind::none;
+}
+
+OptimumKind optimum_kind(const RunRecord& r) {
+  if (r.status != Status::ok || !r.measured) return OptimumKind::none;
+  return optimum_objective(r);
 }
 
 void assign_optimum_gaps(std::vector<RunRecord>& runs) {

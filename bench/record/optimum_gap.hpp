@@ -27,8 +27,10 @@ struct OptimumGap {
 
 enum class OptimumKind { none, peak, sum_squares };
 
-// Which optimum a run is, by its method and options (none for every other run, and for a run that
-// is not ok).
+// Which optimum a run's method computes, by its method and options, whatever its status (none for
+// every other method): the one place that knows the optima by name.
+OptimumKind optimum_objective(const RunRecord& r);
+// The same for an ok, measured run; none for any other.
 OptimumKind optimum_kind(const RunRecord& r);
 
 // Sets every run's gap from the runs on the same problem (same name and file hash); clears the gap

@@ -12,7 +12,11 @@ void section_gaps(Report& rep, const std::vector<Run>& runs) {
   const bool any = std::any_of(runs.begin(), runs.end(), [](const Run& r) {
     return std::isfinite(r.gap_peak) || std::isfinite(r.gap_sum_squares);
   });
-  if (!any) return;
+  // Optimum runs that did not finish ok: their problems have no gap of that kind, and why.
+  std::vector<const Run*> failed_optima;
+  for (const Run& r : runs)
+    if (!r.ok && optimum_objective(*r.record) != OptimumKind::none) failed_optima.push_back(&r);
+  if (!any && failed_optima.empty()) return;
   // The problems that have gaps, in the order of their first run, and the methods run on them.
   const ProblemList all = problems_of(runs);
   std::vector<std::string> keys;
@@ -66,27 +70,38 @@ void section_gaps(Report& rep, const std::vector<Run>& runs) {
         "(the whole-path infinity-norm optimum, ipopt-inf-global) and its integral of abs(tau')^2 over the optimal "
         "integral (the whole-path 2-norm optimum, ipopt-l2-global), each cell `peak / sq`. 1 is the optimum; a "
         "local method can fall a little below 1, since an optimum constrains its torques at its own nodes only, "
-        "and a method far below 1 shows an optimum that stopped at a poorer local solution. Ok runs only; a "
-        "dash: no ok run, or no optimum of that kind on the problem. The mesh check of an optimum solves it again "
+        "and a method far below 1 shows an optimum that stopped at a poorer local solution. A run that did not "
+        "finish shows its status; a dash: no run, or no optimum of that kind on the problem. The mesh check of an optimum solves it again "
         "at twice the intervals and passes when the minimised measure changes by at most 1e-3 (relative for the "
-        "integral).\n\n"
-     << "| method |";
-  for (std::size_t i = 0; i < keys.size(); ++i) md << " " << i + 1 << ": " << cell_text(all.names.at(keys[i]), 40) << " |";
-  md << "\n|---|";
-  for (std::size_t i = 0; i < keys.size(); ++i) md << "---:|";
-  md << "\n";
-  for (const std::string& label : labels) {
-    md << "| " << cell_text(label) << " |";
-    for (const std::string& key : keys) {
-      const Run* r = run_of(label, key);
-      md << " " << (r ? gap_text(*r) : std::string("-")) << " |";
+        "integral).\n\n";
+  if (!keys.empty()) {
+    md << "| method |";
+    for (std::size_t i = 0; i < keys.size(); ++i) md << " " << i + 1 << ": " << cell_text(all.names.at(keys[i]), 40) << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < keys.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const std::string& label : labels) {
+      md << "| " << cell_text(label) << " |";
+      for (const std::string& key : keys) {
+        const Run* r = run_of(label, key);
+        md << " " << (!r ? std::string("-") : r->ok ? gap_text(*r) : cell_text(r->status)) << " |";
+      }
+      md << "\n";
     }
+    md << "\nThe optima: ";
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      md << (i ? "; " : "") << i + 1 << ": peak " << optimum_of(keys[i], true) << ", sq " << optimum_of(keys[i], false);
+    md << ".\n\n";
+  }
+  if (!failed_optima.empty()) {
+    md << "Optimum runs that did not finish, so that their problems have no gap of that kind:\n\n"
+       << "| problem | optimum | status | why |\n|---|---|---|---|\n";
+    for (const Run* r : failed_optima)
+      md << "| " << cell_text(r->problem()) << " | " << cell_text(r->label()) << " | " << cell_text(r->status) << " | "
+         << cell_text(r->record->message, 200) << " |\n";
     md << "\n";
   }
-  md << "\nThe optima: ";
-  for (std::size_t i = 0; i < keys.size(); ++i)
-    md << (i ? "; " : "") << i + 1 << ": peak " << optimum_of(keys[i], true) << ", sq " << optimum_of(keys[i], false);
-  md << ".\n\n";
+  if (keys.empty()) return;
 
   gnuplot::Figure f;
   f.name = rep.unique("gaps");

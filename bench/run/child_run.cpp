@@ -23,8 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 std::string signal_text(int sig) {
   const char* abbrev = sigabbrev_np(sig);
   return std::to_string(sig) + (abbrev ? std::string(" (SIG") + abbrev + ")" : "");

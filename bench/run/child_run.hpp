@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -14,6 +15,11 @@
 #include "bench/record/run_record.hpp"
 
 namespace rrb {
+
+// Wall-clock seconds since t0 (steady clock): the child runner's and the suite runner's clock.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // A private folder (mkdtemp, under the system's temporary folder) for children's result files,
 // removed with everything in it.

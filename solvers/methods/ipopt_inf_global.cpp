@@ -166,6 +166,8 @@ class WholePathIpopt {
     }
     WholePathOptions twice = options_;
     twice.nodes = 2 * res.counters.at("intervals").get<int>();
+    // The Hessian that converged at N (auto's L-BFGS would spend its iterations again first).
+    if (res.counters.at("hessian") == "exact") twice.hessian = HessianKind::exact;
     const PathResult fine = WholePathIpopt(twice, objective_, name_).solve_from(p, fine_context, &res.trajectory);
     // The change of the measure the method minimises: the peak (absolute, it is normalised), or
     // the integral of |tau'|^2 (relative).
