@@ -78,12 +78,68 @@ TEST(Tma, EveryConvergedModificationEndsInTheBand) {
         ++converged;
         EXPECT_TRUE(band(after, 0.23)) << name << " t = " << e.t;
         EXPECT_LE(e.data["iterations"].get<int>(), 200);
+      } else if (e.data.contains("beta_search_found")) {
+        // The loop met the band, but no torque found there has a lower beta (on_beta_rise=search).
+        EXPECT_FALSE(e.data["beta_search_found"].get<bool>());
+        EXPECT_TRUE(band(after, 0.23)) << name << " t = " << e.t;
       } else {
         EXPECT_FALSE(band(after, 0.23)) << "a loop marked unconverged ended in the band";
       }
     }
     EXPECT_EQ(modifications, r.counters["modifications"].get<int>()) << name;
     EXPECT_EQ(modifications - converged, r.counters["accepted_unconverged"].get<int>()) << name;
+  }
+}
+
+// beta (eq. 18 with magnitudes) from the definition.
+double beta_of(const std::vector<double>& tn) {
+  double eps = 0, num = 0, den = 0;
+  for (double v : tn) eps += std::abs(v) / static_cast<double>(tn.size());
+  for (double v : tn) num += (std::abs(v) - eps) * (std::abs(v) - eps), den += v * v;
+  return std::sqrt(num / den);
+}
+
+TEST(Tma, BetaDropsAtEveryModificationThatReachesTheBand) {
+  // The paper's Table 1: beta falls at every modification. By default a loop that meets the band at
+  // a higher beta searches for a lower one, and without one the modification is not converged.
+  int checked = 0;
+  for (const auto& name : catalogue_names()) {
+    const RunRecord r = run(load_catalogue_problem(name), {});
+    for (const Event& e : r.events) {
+      if (e.type != "modification" || !e.data["converged"].get<bool>()) continue;
+      EXPECT_LT(beta_of(e.data["tau_norm_after"].get<std::vector<double>>()),
+                beta_of(e.data["tau_norm_before"].get<std::vector<double>>()))
+          << name << " t = " << e.t;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10);
+  // The loop stopped by eq. 12 alone does raise beta on paper-3r (t = 0.199 s): the search is needed.
+  const RunRecord acc = run(load_catalogue_problem("paper-3r"), {{"on_beta_rise", "accept"}});
+  int rises = 0;
+  for (const Event& e : acc.events)
+    if (e.type == "modification" && e.data["converged"].get<bool>() &&
+        beta_of(e.data["tau_norm_after"].get<std::vector<double>>()) >=
+            beta_of(e.data["tau_norm_before"].get<std::vector<double>>()))
+      ++rises;
+  EXPECT_GT(rises, 0);
+}
+
+TEST(Tma, StopUpperEndsTheLoopWhenTheLargestTorqueIsInside) {
+  const Problem p = load_catalogue_problem("paper-3r");
+  for (const char* r : {"0.15", "0.4"}) {
+    const RunRecord run_r = run(p, {{"stop", "upper"}, {"r", r}});
+    int converged = 0;
+    for (const Event& e : run_r.events) {
+      if (e.type != "modification" || !e.data["converged"].get<bool>()) continue;
+      ++converged;
+      const auto after = e.data["tau_norm_after"].get<std::vector<double>>();
+      double eps = 0, peak = 0;
+      for (double v : after) eps += std::abs(v) / 3.0, peak = std::max(peak, std::abs(v));
+      EXPECT_LE(peak, (1 + std::stod(r)) * eps + 1e-12) << "t = " << e.t;
+      EXPECT_EQ(e.data["upper_from"].get<int>(), e.data["iterations"].get<int>()) << "t = " << e.t;
+    }
+    EXPECT_GT(converged, 0);
   }
 }
 
@@ -187,6 +243,8 @@ TEST(Tma, OptionsNameTheJTestAsEveryMethodAndRecordChoicesByName) {
   EXPECT_EQ(m.options["select"], "worst");
   EXPECT_EQ(m.options["step"], "min-change");
   EXPECT_EQ(m.options["on_not_converged"], "accept");
+  EXPECT_EQ(m.options["stop"], "band");
+  EXPECT_EQ(m.options["on_beta_rise"], "search");
   const MadeMethod e = method_registry().make("tma", {{"pairs", "extremes"}, {"step", "min-norm"}});
   EXPECT_EQ(e.options["pairs"], "extremes");
   EXPECT_EQ(e.options["step"], "min-norm");

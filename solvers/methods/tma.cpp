@@ -13,85 +13,12 @@
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/kernels/null_space_damping.hpp"
 #include "solvers/method.hpp"
+#include "solvers/methods/tma_options.hpp"
 
 namespace rrb {
 namespace {
 
-// The enum-like options, each with its name table (the names users type and results record).
-enum class PairRule { best_rcond, consecutive, extremes };
-enum class SelectRule { max, worst };
-enum class StepRule { min_change, min_norm };
-enum class OnNotConverged { accept, fail };
-const ChoiceTable<PairRule> kPairRules{
-    {"best-rcond", PairRule::best_rcond}, {"consecutive", PairRule::consecutive}, {"extremes", PairRule::extremes}};
-const ChoiceTable<SelectRule> kSelectRules{{"max", SelectRule::max}, {"worst", SelectRule::worst}};
-const ChoiceTable<StepRule> kStepRules{{"min-change", StepRule::min_change}, {"min-norm", StepRule::min_norm}};
-const ChoiceTable<OnNotConverged> kOnNotConverged{{"accept", OnNotConverged::accept}, {"fail", OnNotConverged::fail}};
-
-struct TmaOptions {
-  double r = 0.23;  // band half-width (clearance index) of eq. 12; the paper's value
-  // Reduction factor per loop iteration (the paper gives none); chosen against the paper's Table 2
-  // (docs/methods.md, "The modification loop").
-  double k = 0.96;
-  int max_iterations = 200;   // bound of the modification loop (the paper's largest count is 28)
-  int stall_iterations = 20;  // the loop also stops when this many iterations bring it no closer to the band
-  double eps_min = 1e-6;      // below this mean load there is nothing to distribute: minimum-norm, no plan
-  PairRule pairs = PairRule::best_rcond;  // rule choosing the d torque pairs of eq. 13 (docs/methods.md)
-  double replan_rcond = 1e-3;             // in the band but eq. 7 this ill-conditioned: re-plan the relations from here
-  // Which torque the loop modifies: max (the paper's eq. 14: the largest, scaled by k) or worst (the
-  // torque farthest outside the band: scaled by k above it, by 1/k below it; but the largest by k
-  // whenever the peak has grown past the loop's start, since the band is scale-free and raising
-  // torques could otherwise climb to huge, evenly shared loads). Measured: docs/methods.md.
-  SelectRule select = SelectRule::worst;
-  StepRule step = StepRule::min_change;  // eq. 17 for d > 1: min-norm solution, or min-norm change from the iterate
-  // accept: keep the loop's best iterate, counted; fail: status not_converged
-  OnNotConverged on_not_converged = OnNotConverged::accept;
-  double min_rcond = 1e-3;      // J is singular when sigma_min / sigma_max falls below this (as hs-pinv)
-  double eq7_min_rcond = 1e-5;  // eq. 7 (row-equilibrated) is singular below this reciprocal condition estimate
-  // Null-space damping k (1/s): -k (I - J_M^+ J) q_dot added to TMA's acceleration, which is eq. 7 with
-  // alpha = L tau_d, tau_d = -k M (I - J_M^+ J) q_dot (docs/methods.md): the relations, the band and the
-  // modification loop are about the torque less tau_d. 0 = the paper's algorithm.
-  double damping = 0.0;
-
-  static void declare(OptionBinder<TmaOptions>& b) {
-    b.real("r", &TmaOptions::r, "band half-width: (1-r) eps <= |tau'_i| <= (1+r) eps (eq. 12)", Range::open(0.0, 1.0));
-    b.real("k", &TmaOptions::k, "factor applied to the largest torque in each loop iteration (eq. 15)",
-           Range::open(0.0, 1.0));
-    b.integer("max_iterations", &TmaOptions::max_iterations, "bound of the modification loop", 1, 1000000);
-    b.integer("stall_iterations", &TmaOptions::stall_iterations,
-              "the loop gives up after this many iterations without getting closer to the band", 1, 1000000);
-    b.real("eps_min", &TmaOptions::eps_min,
-           "mean normalised load below which no relation is planned (the arm at rest): minimum-norm solution",
-           Range::at_least(0.0));
-    b.choice("pairs", &TmaOptions::pairs,
-             "torque pairs of eq. 13: consecutive joints (i, i+1); extremes (largest with smallest |tau'*|); "
-             "best-rcond (of all pairs when d = 1, else of those two sets, the one whose eq. 7 is best conditioned)",
-             kPairRules);
-    b.real("replan_rcond", &TmaOptions::replan_rcond,
-           "re-plan the relations (without a modification) when eq. 7's reciprocal condition falls below this",
-           Range::open(0.0, 1.0));
-    b.choice("select", &TmaOptions::select,
-             "torque modified in each loop iteration: max = the largest |tau'| scaled by k (the paper's "
-             "example, eq. 14); worst = the torque farthest outside the band, scaled by k if above it, 1/k if below "
-             "(the largest by k while the peak exceeds the loop's starting peak)",
-             kSelectRules);
-    b.choice("step", &TmaOptions::step,
-             "eq. 15 has d - 1 free directions: min-norm takes its minimum-norm solution (eq. 17 as printed), "
-             "min-change the minimum-norm change from the current iterate (the same when d = 1)",
-             kStepRules);
-    b.choice("on_not_converged", &TmaOptions::on_not_converged,
-             "a loop that hits its bound: accept its iterate closest to the band and count it (in the counters and "
-             "the event), or fail the run with status not_converged",
-             kOnNotConverged);
-    b.real("min_rcond", &TmaOptions::min_rcond,
-           "J counts as singular when sigma_min/sigma_max of J is below this (a kinematic singularity)",
-           Range::open(0.0, 1.0));
-    b.real("eq7_min_rcond", &TmaOptions::eq7_min_rcond,
-           "reciprocal condition estimate of the row-equilibrated eq. 7 below which it is singular",
-           Range::open(0.0, 1.0));
-    declare_damping(b, &TmaOptions::damping);
-  }
-};
+using namespace tma;  // the options and their name tables (tma_options.hpp)
 
 class Tma final : public LocalMethod {
  public:
@@ -115,8 +42,9 @@ class Tma final : public LocalMethod {
     A15_.resize(n + m_, 2 * n - 1);
     rhs15_.resize(n + m_);
     z_.resize(2 * n - 1);
-    best_tau_.resize(n);
-    best_qdd_.resize(n);
+    for (VectorXd* v : {&best_tau_, &best_qdd_, &prev_tau_, &prev_qdd_, &start_tau_, &start_qdd_, &found_tau_,
+                        &found_qdd_, &scan_tau_, &scan_tn_})
+      v->resize(n);
     cod_ = Eigen::CompleteOrthogonalDecomposition<MatrixXd>(n + m_, 2 * n - 1);
     qdd_.resize(n);
     tau_.resize(n);
@@ -143,7 +71,7 @@ class Tma final : public LocalMethod {
     }
     normalised_torque(*robot_, tau_, tn_);
     if (!planned_ && load_mean(tn_) < options_.eps_min) return {};  // at rest: stay minimum-norm
-    if (planned_ && in_band(tn_, options_.r)) {
+    if (planned_ && met(tn_)) {
       if (last_rcond_ >= options_.replan_rcond) return {};
       // Near a dynamic singularity of eq. 7: keep tau* = the current torques, choose the relations anew.
       ++replans_;
@@ -151,14 +79,28 @@ class Tma final : public LocalMethod {
       return plan(s, events);
     }
     // Step 2: a torque is out of the band (or there is no plan yet): modify.
-    if (!in_band(tn_, options_.r)) {
+    if (!met(tn_)) {
       Event e{s.t, "modification", {}};
+      const double beta0 = load_deviation(tn_);
       e.data["eps_before"] = load_mean(tn_);
-      e.data["beta_before"] = load_deviation(tn_);
+      e.data["beta_before"] = beta0;
       e.data["tau_norm_before"] = std::vector<double>(tn_.data(), tn_.data() + tn_.size());
+      start_tau_ = tau_;
+      start_qdd_ = qdd_;
       int iterations = 0;
-      const StepResult r = modification_loop(s, iterations);
+      StepResult r = modification_loop(s, options_.select, iterations);
       e.data["iterations"] = iterations;
+      // The iteration from which each side of the band held to the loop's end (-1: it did not hold at
+      // the end): the later one is the side that kept the loop going.
+      e.data["upper_from"] = side_from_[0];
+      e.data["lower_from"] = side_from_[1];
+      if (r.ok() && options_.on_beta_rise == OnBetaRise::search && !(load_deviation(tn_) < beta0)) {
+        int more = 0;
+        r = lower_beta(s, beta0, more);
+        e.data["beta_search_iterations"] = more;
+        e.data["beta_search_found"] = r.ok();
+        iterations += more;
+      }
       e.data["converged"] = r.ok();
       e.data["eps_after"] = load_mean(tn_);
       e.data["beta_after"] = load_deviation(tn_);
@@ -198,30 +140,48 @@ class Tma final : public LocalMethod {
   }
 
  private:
-  // How far outside the band tau' is: max_i of the excursion beyond [(1-r) eps, (1+r) eps] over eps.
+  // The reading of eq. 12 in force (option stop).
+  bool met(const VectorXd& tn) const {
+    const double eps = load_mean(tn);
+    for (Eigen::Index i = 0; i < tn.size(); ++i) {
+      const double a = std::abs(tn[i]);
+      if (options_.stop != StopRule::lower && a > (1.0 + options_.r) * eps) return false;
+      if (options_.stop != StopRule::upper && a < (1.0 - options_.r) * eps) return false;
+    }
+    return true;
+  }
+
+  // How far outside the band tau' is: max_i of the excursion beyond [(1-r) eps, (1+r) eps] over eps,
+  // counting only the side(s) of the band that the stop rule reads.
   double excursion(const VectorXd& tn) const {
     const double eps = load_mean(tn);
     if (!(eps > 0.0)) return 0.0;
-    double e = 0.0;
-    for (Eigen::Index i = 0; i < tn.size(); ++i) e = std::max(e, std::abs(std::abs(tn[i]) / eps - 1.0) - options_.r);
+    double e = -options_.r;
+    for (Eigen::Index i = 0; i < tn.size(); ++i) {
+      const double a = std::abs(tn[i]) / eps;
+      if (options_.stop != StopRule::lower) e = std::max(e, a - 1.0 - options_.r);
+      if (options_.stop != StopRule::upper) e = std::max(e, 1.0 - options_.r - a);
+    }
     return e;
   }
 
   // The modification loop (section 4): scale the selected torque (eq. 14), solve eq. 15 for q_ddot
   // and the other torques in the minimum-norm sense (eq. 17), until eq. 12 holds. On entry tau_
-  // holds the torques to modify; on return tau_, tn_ and qdd_ hold the band's torques, or after a
-  // loop that hit its bound, the iterate closest to the band.
-  StepResult modification_loop(const StageData& s, int& iterations) {
+  // holds the torques to modify; on return tau_, tn_ and qdd_ hold the band's torques (and prev_tau_,
+  // prev_qdd_ the iterate before), or after a loop that hit its bound, the iterate closest to the band.
+  StepResult modification_loop(const StageData& s, SelectRule select, int& iterations) {
     const Eigen::Index n = s.q.size();
     double best = excursion(tn_);
     // The band is scale-free, so an iterate closer to it may carry far larger loads: the fallback
     // only takes iterates whose peak |tau'| is no larger than the loop's start.
     const double peak0 = tn_.cwiseAbs().maxCoeff();
+    peak0_ = peak0;
     best_tau_ = tau_;
     best_qdd_ = qdd_;
+    track_sides(0);
     int since_best = 0;
     for (iterations = 0; iterations < options_.max_iterations && since_best < options_.stall_iterations;) {
-      const auto [j, factor] = select_torque(peak0);
+      const auto [j, factor] = select_torque(select, peak0);
       const double tau_j = factor * tau_[j];
       // [M, -B~; J, 0] [q_ddot; tau~] = [-h + B_j tau_j; b]  (eq. 15), B~ = I without column j.
       A15_.setZero();
@@ -245,11 +205,14 @@ class Tma final : public LocalMethod {
         rhs15_.noalias() -= A15_ * z_;
         z_ += cod_.solve(rhs15_);
       }
+      prev_tau_ = tau_;
+      prev_qdd_ = qdd_;
       qdd_ = z_.head(n);
       for (Eigen::Index i = 0, c = n; i < n; ++i) tau_[i] = i == j ? tau_j : z_[c++];
       normalised_torque(*robot_, tau_, tn_);
       ++iterations;
-      if (in_band(tn_, options_.r)) return {};
+      track_sides(iterations);
+      if (met(tn_)) return {};
       if (const double e = excursion(tn_); e < best && tn_.cwiseAbs().maxCoeff() <= peak0) {
         best = e;
         best_tau_ = tau_;
@@ -259,31 +222,117 @@ class Tma final : public LocalMethod {
         ++since_best;
       }
     }
+    for (int& f : side_from_)
+      if (f > iterations) f = -1;
     tau_ = best_tau_;
     qdd_ = best_qdd_;
     normalised_torque(*robot_, tau_, tn_);
+    return failure_here(s, "the modification loop did not reach the band (" + std::to_string(iterations) +
+                               " iterations)");
+  }
+
+  StepResult failure_here(const StageData& s, const std::string& what) const {
     std::string state = "q = [";
-    for (Eigen::Index i = 0; i < n; ++i) state += (i ? ", " : "") + format_number(s.q[i]);
+    for (Eigen::Index i = 0; i < s.q.size(); ++i) state += (i ? ", " : "") + format_number(s.q[i]);
     state += "], best beta = " + format_number(load_deviation(tn_));
-    return StepResult::failure(Status::not_converged, "the modification loop did not reach the band (" +
-                                                          std::to_string(iterations) + " iterations); " + state);
+    return StepResult::failure(Status::not_converged, what + "; " + state);
+  }
+
+  // side_from_[0] (upper side) and [1] (lower side): one past the last iteration at which that side
+  // of the band failed.
+  void track_sides(int iteration) {
+    if (iteration == 0) side_from_[0] = side_from_[1] = 0;
+    const double eps = load_mean(tn_);
+    if (tn_.cwiseAbs().maxCoeff() > (1.0 + options_.r) * eps) side_from_[0] = iteration + 1;
+    if (tn_.cwiseAbs().minCoeff() < (1.0 - options_.r) * eps) side_from_[1] = iteration + 1;
+  }
+
+  // The loop met the band at a beta no lower than its start's, beta0. Every iterate tracks exactly, and
+  // so does every point between two of them (the exactly tracking q_ddot are an affine set, and tau is
+  // affine in q_ddot): take the point meeting the band, with a peak no larger than the start's, whose
+  // beta is lowest, among the loop's end, shorter last steps and points between the loop's start and
+  // end; then the same for the loop run again from its start with the other select rule. On return
+  // tau_, qdd_ and tn_ hold the point taken; not_converged when no point found has a beta below beta0
+  // (the lowest-beta point meeting the band is kept).
+  StepResult lower_beta(const StageData& s, double beta0, int& iterations) {
+    double best = load_deviation(tn_);
+    found_tau_ = tau_;
+    found_qdd_ = qdd_;
+    scan_segment(prev_tau_, prev_qdd_, tau_, qdd_, best);
+    scan_segment(start_tau_, start_qdd_, tau_, qdd_, best);
+    if (!(best < beta0)) {
+      tau_ = start_tau_;
+      qdd_ = start_qdd_;
+      normalised_torque(*robot_, tau_, tn_);
+      const int sides[2] = {side_from_[0], side_from_[1]};
+      const SelectRule other = options_.select == SelectRule::max ? SelectRule::worst : SelectRule::max;
+      if (modification_loop(s, other, iterations).ok()) {
+        if (const double b = load_deviation(tn_); b < best) {
+          best = b;
+          found_tau_ = tau_;
+          found_qdd_ = qdd_;
+        }
+        scan_segment(prev_tau_, prev_qdd_, tau_, qdd_, best);
+        scan_segment(start_tau_, start_qdd_, tau_, qdd_, best);
+      }
+      side_from_[0] = sides[0];
+      side_from_[1] = sides[1];
+    }
+    tau_ = found_tau_;
+    qdd_ = found_qdd_;
+    normalised_torque(*robot_, tau_, tn_);
+    if (best < beta0) return {};
+    return failure_here(s, "the modification loop met the band only at a higher beta (" + format_number(best) +
+                               " against " + format_number(beta0) + " before)");
+  }
+
+  // Points a + lambda (b - a), lambda = i / 64, i = 1 .. 64, and the band's edge before the first one
+  // meeting it (by bisection: the shortest step): the one meeting the band with the lowest beta, if
+  // below best, goes to found_tau_, found_qdd_. Peaks are bounded by the larger of the loop's start
+  // and b's, as every point of the segment is.
+  void scan_segment(const VectorXd& a_tau, const VectorXd& a_qdd, const VectorXd& b_tau, const VectorXd& b_qdd,
+                    double& best) {
+    normalised_torque(*robot_, b_tau, scan_tn_);
+    const double peak = std::max(peak0_, scan_tn_.cwiseAbs().maxCoeff());
+    const auto consider = [&](double l) {
+      scan_tau_ = a_tau + l * (b_tau - a_tau);
+      normalised_torque(*robot_, scan_tau_, scan_tn_);
+      if (!met(scan_tn_) || scan_tn_.cwiseAbs().maxCoeff() > peak) return false;
+      if (const double b = load_deviation(scan_tn_); b < best) {
+        best = b;
+        found_tau_ = scan_tau_;
+        found_qdd_ = a_qdd + l * (b_qdd - a_qdd);
+      }
+      return true;
+    };
+    bool edge = false;
+    for (int i = 1; i <= 64; ++i) {
+      if (!consider(i / 64.0) || edge) continue;
+      edge = true;
+      double lo = (i - 1) / 64.0, hi = i / 64.0;  // out of the band at lo (or at a), in it at hi
+      for (int k = 0; k < 50; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (consider(mid) ? hi : lo) = mid;
+      }
+    }
   }
 
   // The torque to modify and its factor (eq. 14: tau_j <- k tau_j).
-  std::pair<Eigen::Index, double> select_torque(double peak0) const {
+  std::pair<Eigen::Index, double> select_torque(SelectRule select, double peak0) const {
     Eigen::Index j = 0;
-    if (options_.select == SelectRule::max || tn_.cwiseAbs().maxCoeff() > peak0) {
+    if (select == SelectRule::max || options_.stop == StopRule::upper || tn_.cwiseAbs().maxCoeff() > peak0) {
       tn_.cwiseAbs().maxCoeff(&j);
       return {j, options_.k};
     }
-    // worst: the largest excursion outside [(1-r) eps, (1+r) eps], relative to eps.
+    // worst: the largest excursion outside [(1-r) eps, (1+r) eps], relative to eps, on the side(s)
+    // the stop rule reads.
     const double eps = load_mean(tn_);
     double worst = -1.0, factor = options_.k;
     for (Eigen::Index i = 0; i < tn_.size(); ++i) {
       const double a = std::abs(tn_[i]);
       const double above = a - (1.0 + options_.r) * eps, below = (1.0 - options_.r) * eps - a;
-      if (above > worst) worst = above, j = i, factor = options_.k;
-      if (below > worst) worst = below, j = i, factor = 1.0 / options_.k;
+      if (options_.stop != StopRule::lower && above > worst) worst = above, j = i, factor = options_.k;
+      if (options_.stop != StopRule::upper && below > worst) worst = below, j = i, factor = 1.0 / options_.k;
     }
     return {j, factor};
   }
@@ -392,6 +441,10 @@ class Tma final : public LocalMethod {
   int replans_ = 0;
   MatrixXd L_, A7_, A15_;
   VectorXd rhs7_, rhs15_, z_, qdd_, tau_, tn_, best_tau_, best_qdd_;
+  // The modification loop's start and last step, and the beta search's candidate and sample.
+  VectorXd prev_tau_, prev_qdd_, start_tau_, start_qdd_, found_tau_, found_qdd_, scan_tau_, scan_tn_;
+  double peak0_ = 0.0;
+  int side_from_[2] = {0, 0};
   Eigen::PartialPivLU<MatrixXd> lu_;
   LuRcond lu_rcond_;
   Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod_;
