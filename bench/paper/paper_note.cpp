@@ -1,7 +1,8 @@
 #include "bench/paper/paper_note.hpp"
 #include "problems/io/problem_file.hpp"
 
-#include "bench/paper/paper_values.hpp"
+#include "bench/paper/line_scan.hpp"
+#include "bench/paper/paper_tables.hpp"
 
 #include <Eigen/Geometry>
 #include <cstdio>
@@ -30,37 +31,13 @@ double end_time(const Problem& p, const RunRecord& r) {
   return nodes[static_cast<std::size_t>(std::max(0, r.summary.nodes - 1))];
 }
 
-// How long TMA kept the band: the first modification that could not reach it, or the run's end.
+// How long TMA kept the band: the first modification that could not reach it (not one that met it
+// only at a higher beta), or the run's end.
 double band_time(const Problem& p, const RunRecord& r) {
   for (const Event& e : r.events)
-    if (e.type == "modification" && !e.data["converged"].get<bool>()) return e.t;
+    if (e.type == "modification" && !e.data["converged"].get<bool>() && !e.data.contains("beta_search_found"))
+      return e.t;
   return end_time(p, r);
-}
-
-// n = 3: the exactly tracking torques at a state lie on a line tau(s) = M (J^+ b + s z) + h, z the
-// null vector of J. A dense scan of it gives the smallest band excursion (max_i | |tau'_i| / eps - 1 |
-// - r) among torques within the limits (max |tau'| <= 1); a positive value means no exactly
-// tracking torque within the limits meets the band at that state.
-double best_excursion_within_limits(const Problem& p, double t, const Eigen::Vector3d& q, const Eigen::Vector3d& qd,
-                                    double r) {
-  RobotWorkspace ws(p.robot);
-  StageData s(p);
-  evaluate_stage(p, t, p.path->piece_at(t), q, qd, ws, s);
-  const Eigen::Vector3d z =
-      Eigen::Vector3d(s.J.row(0).transpose()).cross(Eigen::Vector3d(s.J.row(1).transpose())).normalized();
-  const Eigen::Matrix2d JJt = s.J * s.J.transpose();
-  const Eigen::Vector3d qp = s.J.transpose() * JJt.ldlt().solve(s.b);
-  double best = 1e300;
-  Eigen::VectorXd tau(3), tn(3);
-  for (int i = -400000; i <= 400000; ++i) {
-    tau = s.M * (qp + (i * 2.5e-4) * z) + s.h;
-    normalised_torque(p.robot, tau, tn);
-    if (tn.cwiseAbs().maxCoeff() > 1.0) continue;
-    const double eps = load_mean(tn);
-    if (!(eps > 0)) continue;
-    best = std::min(best, (tn.cwiseAbs().array() / eps - 1.0).abs().maxCoeff() - r);
-  }
-  return best;
 }
 
 }  // namespace
@@ -73,40 +50,14 @@ std::string paper_note() {
        "from the code as committed. Method defaults as in `rrbench list`. Torque limits are the suite's reading "
        "`tau_max = [54, 24, 6] N m` (docs/methods.md).\n\n";
 
-  // Table 1: eps and beta before and after each TMA modification.
+  // Table 1: eps and beta before and after each TMA modification, and beta's fall at each.
   const RunRecord tma = run(paper, "tma", {});
-  o << "## Table 1: eps and beta before and after each TMA modification (r = 0.23)\n\n"
-    << "The paper's Table 1 has six modifications, at t = 0, 0.025, 0.055, 0.074, 0.089, 0.104 s, with beta "
-       "falling from 0.449 to 0.214 at the start and by about 0.01 at each later one, eps near 0.314 throughout.\n\n"
-    << "| t (s) | eps before | beta before | eps after | beta after | loop steps | reached the band |\n"
-    << "|---:|---:|---:|---:|---:|---:|---|\n";
-  int rows = 0, unconverged = 0, total = 0;
-  double first_unconverged = -1;
-  for (const Event& e : tma.events) {
-    if (e.type != "modification") continue;
-    ++total;
-    const bool conv = e.data["converged"].get<bool>();
-    if (!conv) {
-      ++unconverged;
-      if (first_unconverged < 0) first_unconverged = e.t;
-    }
-    if (rows < 12 && (conv || unconverged <= 2)) {
-      ++rows;
-      o << "| " << f(e.t) << " | " << f(e.data["eps_before"].get<double>()) << " | "
-        << f(e.data["beta_before"].get<double>()) << " | " << f(e.data["eps_after"].get<double>()) << " | "
-        << f(e.data["beta_after"].get<double>()) << " | " << e.data["iterations"].get<int>() << " | "
-        << (conv ? "yes" : "no") << " |\n";
-    }
-  }
-  o << "\n" << total << " modifications in all, " << unconverged << " of which could not reach the band";
-  if (first_unconverged >= 0) o << " (the first at t = " << f(first_unconverged) << " s)";
-  o << ". Run status: " << to_string(tma.status) << (tma.message.empty() ? "" : " (" + tma.message + ")")
-    << "; peak |tau'| " << f(tma.summary.tau_norm_peak) << ", mean beta " << f(tma.summary.beta_mean)
-    << ", max path error " << g(tma.summary.path_error_max) << " m.\n\n";
+  o << paper::table1_section(tma);
+  const RunRecord ts = run(paper, "tma", {}, true);
+  o << paper::beta_section(paper, tma, run(paper, "tma", {{"on_beta_rise", "accept"}}, true));
 
   // Is the band feasible where the loop fails? Scan the exactly tracking torques at TMA's states.
   {
-    const RunRecord ts = run(paper, "tma", {}, true);
     o << "Where the loop fails: a dense scan (800001 points) of the line of exactly tracking torques at TMA's own "
          "state gives the smallest band excursion among torques within the limits (max |tau'| <= 1). Positive: no "
          "such torque meets the band there.\n\n| t (s) | smallest excursion within the limits |\n|---:|---:|\n";
@@ -115,35 +66,18 @@ std::string paper_note() {
       while (k + 1 < ts.series.t.size() && ts.series.t[k] < t - 1e-9) ++k;
       const Eigen::Index c = static_cast<Eigen::Index>(k);
       o << "| " << f(ts.series.t[k]) << " | "
-        << f(best_excursion_within_limits(paper, ts.series.t[k], ts.series.q.col(c), ts.series.qd.col(c), 0.23), 4)
+        << f(paper::scan_tracking_line(paper, ts.series.t[k], ts.series.q.col(c), ts.series.qd.col(c), 0.23)
+                 .best_excursion_within_limits,
+             4)
         << " |\n";
     }
     o << "\n";
   }
 
-  // Table 2: r against the loop's steps and beta at the start point.
-  o << "## Table 2: band half-width r against loop steps and beta at the start point\n\n"
-    << "| r | loop steps (suite) | beta after (suite) | loop steps (paper) | beta (paper) |\n"
-    << "|---:|---:|---:|---:|---:|\n";
-  for (const paper::Start& row : paper::kTable2) {
-    const std::string r_text = format_number(row.r);
-    const RunRecord r = run(paper, "tma", {{"r", r_text}});
-    const Event* first = nullptr;
-    for (const Event& e : r.events)
-      if (e.type == "modification") {
-        first = &e;
-        break;
-      }
-    o << "| " << r_text << " | "
-      << (first ? std::to_string(first->data["iterations"].get<int>()) +
-                      (first->data["converged"].get<bool>() ? "" : " (not converged)")
-                : "-")
-      << " | " << (first ? f(first->data["beta_after"].get<double>()) : "-") << " | " << row.steps << " | "
-      << f(row.beta, 4) << " |\n";
-  }
+  o << paper::table2_section(paper);
 
   // Figs. 11-12: weighted-pinv, the weight against path error and beta.
-  o << "\n## Figs. 11-12: weighted-pinv, path weight w against path error and beta\n\n"
+  o << "## Figs. 11-12: weighted-pinv, path weight w against path error and beta\n\n"
     << "| w | max path error (m) | mean beta | mean eps | peak abs(tau') |\n|---:|---:|---:|---:|---:|\n";
   for (const char* w : {"0.5", "1", "2", "10"}) {
     const RunRecord r = run(paper, "weighted-pinv", {{"w", w}});
