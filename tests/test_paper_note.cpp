@@ -206,7 +206,8 @@ TEST_F(PaperNote, BetaSectionRowsAreTheRisesUnderAcceptAndTheDefaultLowersThem) 
       const Eigen::Vector3d tau = tau0 + (j * 1e-5) * dir;
       std::vector<double> tn(3);
       double peak = 0;
-      for (int m = 0; m < 3; ++m) tn[m] = tau[m] / (tau[m] >= 0 ? hi[m] : lo[m]), peak = std::max(peak, std::abs(tn[m]));
+      for (int m = 0; m < 3; ++m)
+        tn[m] = tau[m] / (tau[m] >= 0 ? hi[m] : lo[m]), peak = std::max(peak, std::abs(tn[m]));
       if (peak <= 1 && band(tn, 0.23)) {
         EXPECT_GE(deviation(tn), before - 1e-9) << "t = " << t;
       }

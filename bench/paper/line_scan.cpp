@@ -8,8 +8,7 @@
 
 namespace rrb::paper {
 
-LineScan scan_tracking_line(const Problem& p, double t, const Eigen::Vector3d& q, const Eigen::Vector3d& qd,
-                            double r) {
+LineScan scan_tracking_line(const Problem& p, double t, const Eigen::Vector3d& q, const Eigen::Vector3d& qd, double r) {
   RobotWorkspace ws(p.robot);
   StageData s(p);
   evaluate_stage(p, t, p.path->piece_at(t), q, qd, ws, s);

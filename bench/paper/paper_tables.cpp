@@ -73,12 +73,11 @@ std::string table1_section(const RunRecord& tma) {
       ++rows;
       o << "| " << f(e.t) << " | " << f(e.data["eps_before"].get<double>()) << " | "
         << f(e.data["beta_before"].get<double>(), 5) << " | " << f(e.data["eps_after"].get<double>()) << " | "
-        << f(e.data["beta_after"].get<double>(), 5) << " | " << e.data["iterations"].get<int>() << " | "
-        << outcome(e) << " |\n";
+        << f(e.data["beta_after"].get<double>(), 5) << " | " << e.data["iterations"].get<int>() << " | " << outcome(e)
+        << " |\n";
     }
   }
-  o << "\n"
-    << total << " modifications in all, " << unconverged << " of which did not converge";
+  o << "\n" << total << " modifications in all, " << unconverged << " of which did not converge";
   if (first_unconverged >= 0) o << " (the first at t = " << f(first_unconverged) << " s)";
   o << "; " << rose << " of those met the band only at a higher beta. Beta fell at " << fell << " of the " << converged
     << " converged modifications. Run status: " << to_string(tma.status)
@@ -120,8 +119,8 @@ std::string beta_section(const Problem& p, const RunRecord& tma, const RunRecord
       if (x.type == "modification" && std::abs(x.t - e.t) < 1e-12) d = &x;
     o << "| " << f(e.t) << " | " << f(before, 5) << " | " << f(e.data["beta_after"].get<double>(), 5) << " | "
       << (d ? f(d->data["beta_after"].get<double>(), 5) : "-") << " | "
-      << (d ? (d->data["converged"].get<bool>() ? "yes" : "no") : "-") << " | " << f(s.lowest_beta_in_band, 5)
-      << " | " << f(s.lowest_beta_in_band_within_limits, 5) << " |\n";
+      << (d ? (d->data["converged"].get<bool>() ? "yes" : "no") : "-") << " | " << f(s.lowest_beta_in_band, 5) << " | "
+      << f(s.lowest_beta_in_band_within_limits, 5) << " |\n";
   }
   int failed = 0;
   for (const Event& e : tma.events)
@@ -168,7 +167,8 @@ std::string table2_section(const Problem& full) {
   std::ostringstream o;
   o << "## Table 2: band half-width r against loop steps and beta at the start point\n\n"
     << "Each reading of the loop's stopping rule beside the paper's figures. Loop steps and beta are those of "
-       "the first modification (t = 0; the runs cover the first five steps). Upper / lower side from: the loop step from which that side of the band "
+       "the first modification (t = 0; the runs cover the first five steps). Upper / lower side from: the loop step "
+       "from which that side of the band "
        "held to the loop's end (0: at the start; -: not at the end); the later one is the side that kept the "
        "loop going. The paper's steps fall by about one per 0.01 of ln(1 + r), as if the largest torque were "
        "scaled by k = "
@@ -204,8 +204,8 @@ std::string table2_section(const Problem& full) {
           const int v = e->data[key].get<int>();
           return v < 0 ? std::string("-") : std::to_string(v);
         };
-        o << it << (e->data["converged"].get<bool>() ? "" : " (not converged)") << " | " << side("upper_from")
-          << " | " << side("lower_from") << " | " << f(beta) << " | " << f(beta / row.r, 2) << " | ";
+        o << it << (e->data["converged"].get<bool>() ? "" : " (not converged)") << " | " << side("upper_from") << " | "
+          << side("lower_from") << " | " << f(beta) << " | " << f(beta / row.r, 2) << " | ";
         sc.all = sc.all && e->data["converged"].get<bool>();
         sc.steps_rms += (it - row.steps) * (it - row.steps);
         sc.beta_rms += (beta - row.beta) * (beta - row.beta);

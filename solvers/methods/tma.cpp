@@ -227,8 +227,8 @@ class Tma final : public LocalMethod {
     tau_ = best_tau_;
     qdd_ = best_qdd_;
     normalised_torque(*robot_, tau_, tn_);
-    return failure_here(s, "the modification loop did not reach the band (" + std::to_string(iterations) +
-                               " iterations)");
+    return failure_here(s,
+                        "the modification loop did not reach the band (" + std::to_string(iterations) + " iterations)");
   }
 
   StepResult failure_here(const StageData& s, const std::string& what) const {

@@ -21,7 +21,8 @@ const ChoiceTable<PairRule> kPairRules{
 const ChoiceTable<SelectRule> kSelectRules{{"max", SelectRule::max}, {"worst", SelectRule::worst}};
 const ChoiceTable<StepRule> kStepRules{{"min-change", StepRule::min_change}, {"min-norm", StepRule::min_norm}};
 const ChoiceTable<OnNotConverged> kOnNotConverged{{"accept", OnNotConverged::accept}, {"fail", OnNotConverged::fail}};
-const ChoiceTable<StopRule> kStopRules{{"band", StopRule::band}, {"upper", StopRule::upper}, {"lower", StopRule::lower}};
+const ChoiceTable<StopRule> kStopRules{
+    {"band", StopRule::band}, {"upper", StopRule::upper}, {"lower", StopRule::lower}};
 const ChoiceTable<OnBetaRise> kOnBetaRise{{"search", OnBetaRise::search}, {"accept", OnBetaRise::accept}};
 
 struct TmaOptions {
