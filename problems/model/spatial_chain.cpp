@@ -3,6 +3,9 @@
 // the one-pass stage evaluation.
 #include "problems/model/spatial_chain.hpp"
 
+#include <array>
+#include <cmath>
+
 #include "problems/model/spatial_templates.hpp"
 
 namespace rrb {
@@ -66,6 +69,33 @@ void crba(const SpatialChain& c, SpatialWorkspace& ws, Ref<MatrixXd> M) {
 }
 
 }  // namespace
+
+bool mark_signed_permutation(SpatialBody& b, double tol) {
+  b.E_perm = false;
+  Matrix3d E = Matrix3d::Zero();
+  std::array<int, 3> row{};
+  Vector3d sign;
+  bool used[3] = {false, false, false};
+  for (int k = 0; k < 3; ++k) {
+    int found = -1;
+    for (int r = 0; r < 3; ++r) {
+      const double e = b.E(r, k);
+      if (std::abs(e) <= tol) continue;
+      if (std::abs(std::abs(e) - 1.0) > tol || found >= 0) return false;
+      found = r;
+    }
+    if (found < 0 || used[found]) return false;
+    used[found] = true;
+    row[static_cast<std::size_t>(k)] = found;
+    sign[k] = b.E(found, k) > 0.0 ? 1.0 : -1.0;
+    E(found, k) = sign[k];
+  }
+  b.E = E;
+  b.E_row = row;
+  b.E_sign = sign;
+  b.E_perm = true;
+  return true;
+}
 
 void tip_pose(const SpatialChain& c, const Ref<const VectorXd>& q, SpatialWorkspace& ws, Vector3d& x, Matrix3d& R) {
   spatial_kinematics(c, q, ws);

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,19 @@ struct SpatialBody {
   double mass = 0.0;                                  // kg, > 0
   Eigen::Vector3d com = Eigen::Vector3d::Zero();      // m, centre of mass in the body frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // kg m^2, about the com, body axes
+  // E as a signed permutation, when it is one (set by mark_signed_permutation): column k of E is
+  // E_sign[k] times the unit vector of axis E_row[k], so that the kinematics forms R_parent E as a
+  // column shuffle with sign flips. E_perm false: E is a general rotation, the dense product.
+  bool E_perm = false;
+  std::array<int, 3> E_row{0, 1, 2};
+  Eigen::Vector3d E_sign = Eigen::Vector3d::Ones();
 };
+
+// If every entry of b.E is within tol of 0, 1 or -1 and the rounded matrix is a signed
+// permutation, rounds E to it and sets E_perm, E_row, E_sign; otherwise clears E_perm and leaves E
+// as it is. Returns E_perm. The URDF reader calls it on every body (rpy of multiples of pi/2 give
+// such frames up to rounding, as on both arms).
+bool mark_signed_permutation(SpatialBody& b, double tol = 1e-12);
 
 struct SpatialChain {
   std::vector<SpatialBody> bodies;                      // base to tip; body 0's parent is the base
@@ -68,7 +81,9 @@ struct SpatialWorkspaceT {
         ch(n(c)),
         cI(n(c)),
         local_h(n(c)),
-        local_Io(n(c)) {
+        local_Io(n(c)),
+        cq(n(c)),
+        sq(n(c)) {
     // Each body's inertia about its own origin in its own axes, for the body-frame Newton-Euler
     // (constant: I_O = I_c + m (|c|^2 1 - c c^T)).
     for (std::size_t i = 0; i < c.bodies.size(); ++i) {
@@ -92,6 +107,7 @@ struct SpatialWorkspaceT {
   std::vector<M3> cI;        //   rotational inertia about the origin
   std::vector<V3> local_h;   // body-frame first moment m c (constant, from the chain)
   std::vector<M3> local_Io;  // body-frame rotational inertia about the body origin (constant)
+  std::vector<S> cq, sq;     // cos and sin of the revolute joints' angles (kinematics scratch)
   M3 R_tip;                  // tip frame rotation
   V3 p_tip;                  // tip point
 

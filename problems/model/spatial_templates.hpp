@@ -27,26 +27,63 @@ inline void sin_cos(const S& x, S& s, S& c) {
 }
 inline void sin_cos(double x, double& s, double& c) { ::sincos(x, &s, &c); }
 
+// A signed permutation's rows known at compile time: column k of E is +-e_Rk.
+template <int R0, int R1, int R2>
+struct AxisPerm {
+  static constexpr int r0 = R0, r1 = R1, r2 = R2;
+};
+
+// f(AxisPerm<...>{}) for body b's permutation (b.E_perm), so that the shuffles compile to register
+// moves (runtime indices would go through memory and stall on store forwarding).
+template <class F>
+inline decltype(auto) with_axis_perm(const SpatialBody& b, F&& f) {
+  switch (3 * b.E_row[0] + b.E_row[1]) {
+    case 1:
+      return f(AxisPerm<0, 1, 2>{});
+    case 2:
+      return f(AxisPerm<0, 2, 1>{});
+    case 3:
+      return f(AxisPerm<1, 0, 2>{});
+    case 5:
+      return f(AxisPerm<1, 2, 0>{});
+    case 6:
+      return f(AxisPerm<2, 0, 1>{});
+    default:
+      return f(AxisPerm<2, 1, 0>{});
+  }
+}
+
 // Body poses, motion subspaces and inertias at the world origin; the tip frame. q: n.
 template <class S, class Q>
 void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>& ws) {
   using V3 = Eigen::Matrix<S, 3, 1>;
   using M3 = Eigen::Matrix<S, 3, 3>;
+  // The joint angles' sines and cosines first: no call inside the loop below, whose values can
+  // then stay in registers.
+  for (std::size_t i = 0; i < c.bodies.size(); ++i)
+    if (c.bodies[i].type == SpatialJointType::revolute) sin_cos(S(q[static_cast<Eigen::Index>(i)]), ws.sq[i], ws.cq[i]);
   M3 Rp = M3::Identity();
   V3 pp = V3::Zero();
   for (std::size_t i = 0; i < c.bodies.size(); ++i) {
     const SpatialBody& b = c.bodies[i];
     const auto k = static_cast<Eigen::Index>(i);
-    M3 A;
-    A.noalias() = Rp * b.E.template cast<S>();
+    M3 A;  // the joint frame in world axes, Rp E
+    if (b.E_perm)
+      with_axis_perm(b, [&](auto P) {
+        using PT = decltype(P);
+        A.col(0) = S(b.E_sign[0]) * Rp.col(PT::r0);
+        A.col(1) = S(b.E_sign[1]) * Rp.col(PT::r1);
+        A.col(2) = S(b.E_sign[2]) * Rp.col(PT::r2);
+      });
+    else
+      A.noalias() = Rp * b.E.template cast<S>();
     V3 p = pp;
     p.noalias() += Rp * b.r.template cast<S>();
     M3& R = ws.R[i];
     const V3 a = A.col(2);  // the joint axis (z of the joint frame) in world axes
     if (b.type == SpatialJointType::revolute) {
       // R = A Rz(q): only the first two columns turn.
-      S sq, cq;
-      sin_cos(S(q[k]), sq, cq);
+      const S sq = ws.sq[i], cq = ws.cq[i];
       R.col(0) = cq * A.col(0) + sq * A.col(1);
       R.col(1) = cq * A.col(1) - sq * A.col(0);
       R.col(2) = a;

@@ -254,6 +254,7 @@ SpatialChain parse_urdf_chain(const std::string& xml, const std::string& file, c
     SpatialBody b;
     b.type = j.type == urdf::Joint::PRISMATIC ? SpatialJointType::prismatic : SpatialJointType::revolute;
     b.E = origin.R * Q;
+    mark_signed_permutation(b);  // exact 0 and +-1 entries when E is a signed permutation
     b.r = origin.p;
     c.bodies.push_back(b);
     c.joint_names.push_back(j.name);
