@@ -50,6 +50,22 @@ std::string panda_with_hand() {
   return xml;
 }
 
+// The Panda with joint frames that are not signed permutations (general rpy, two tilted axes),
+// for the dense path of every product with E; its other joints keep the permutation path.
+std::string panda_tilted() {
+  std::string xml = read_text(rrb::testing::kPanda.file);
+  const auto replace_first = [&](const std::string& from, const std::string& to, std::size_t after) {
+    const std::size_t at = xml.find(from, after);
+    xml.replace(at, from.size(), to);
+    return at;
+  };
+  std::size_t at = replace_first("rpy=\"-1.5707963267948966 0 0\"", "rpy=\"-1.4 0.2 -0.1\"", 0);
+  at = replace_first("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0.3 -0.2 0.9\"/>", at);
+  at = replace_first("rpy=\"1.5707963267948966 0 0\"", "rpy=\"1.6 -0.3 0.25\"", at);
+  replace_first("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 1 0\"/>", at);
+  return xml;
+}
+
 struct Case {
   std::string name, xml, base, tip;
 };
@@ -73,6 +89,7 @@ TEST_P(SpatialVsKdl, DynamicsAndJacobiansAgree) {
   rrb::SpatialWorkspace ws(c);
   rrb::SpatialStage st(n);
   VectorXd tau(n);
+  MatrixXd Mb(n, n);
   const auto un = static_cast<unsigned>(n);
   KDL::JntArray q(un), qd(un), qdd(un), cor(un), grav(un), tk(un);
   KDL::JntSpaceInertiaMatrix Mk(un);
@@ -97,6 +114,8 @@ TEST_P(SpatialVsKdl, DynamicsAndJacobiansAgree) {
     const MatrixXd M = Mk.data;
     const VectorXd h = cor.data + grav.data;
     EXPECT_LE(max_abs(st.M - M), 1e-9 * max_abs(M)) << "ours\n" << st.M << "\nKDL\n" << M;
+    rrb::mass_matrix(c, q.data, ws, Mb);
+    EXPECT_LE(max_abs(Mb - M), 1e-9 * max_abs(M)) << "ours\n" << Mb << "\nKDL\n" << M;
     EXPECT_LE(max_abs(st.h - h), 1e-9 * max_abs(h)) << "ours " << st.h.transpose() << "\nKDL  " << h.transpose();
     EXPECT_LE(max_abs(tau - tk.data), 1e-9 * max_abs(tk.data));
     EXPECT_LE(max_abs(st.J - Jk.data), 1e-9 * max_abs(Jk.data)) << "ours\n" << st.J << "\nKDL\n" << Jk.data;
@@ -110,7 +129,8 @@ INSTANTIATE_TEST_SUITE_P(Arms, SpatialVsKdl,
                          ::testing::Values(Case{"panda", read_text(rrb::testing::kPanda.file), "panda_link0",
                                                 "panda_link8"},
                                            Case{"iiwa14", read_text(rrb::testing::kIiwa.file), "base", "iiwa_link_ee"},
-                                           Case{"panda_with_hand", panda_with_hand(), "panda_link0", "camera"}),
+                                           Case{"panda_with_hand", panda_with_hand(), "panda_link0", "camera"},
+                                           Case{"panda_tilted", panda_tilted(), "panda_link0", "panda_link8"}),
                          [](const auto& arm) { return arm.param.name; });
 
 }  // namespace

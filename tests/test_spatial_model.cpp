@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -304,6 +305,98 @@ TEST(SpatialStage, OnePassCallsEqualTheSeparateCalls) {
   EXPECT_EQ(st.R, R);
   EXPECT_EQ(J2, J);
   EXPECT_EQ(a2, a);
+}
+
+}  // namespace
+
+namespace {
+
+std::string arm_xml(const rrb::testing::Arm& a) {
+  std::ifstream in(a.file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+// Joint frames that are signed permutations up to rounding are rounded and marked; the shuffles
+// and sign flips then give what the dense products with the same E give, on every call.
+TEST(SpatialPermutation, ShufflesMatchTheDenseProducts) {
+  for (const rrb::testing::Arm& arm : {rrb::testing::kPanda, rrb::testing::kIiwa}) {
+    SCOPED_TRACE(arm.name);
+    // rpy 1e-13 off the file's multiples of pi/2: still within the rounding tolerance.
+    std::string xml = replace_all(arm_xml(arm), "1.5707963267948966", "1.5707963267949966");
+    xml = replace_all(xml, "1.570796326794897 ", "1.570796326795 ");
+    const SpatialChain c = rrb::parse_urdf_chain(xml, arm.name, arm.base, arm.tip, kTipOffset, rrb::testing::kGravity);
+    SpatialChain g = c;  // the same exact E on the general path
+    for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+      const rrb::SpatialBody& b = c.bodies[i];
+      EXPECT_TRUE(b.E_perm) << "body " << i;
+      EXPECT_EQ(b.E.cwiseAbs().sum(), 3.0) << "body " << i << "\n" << b.E;
+      EXPECT_EQ(b.E * b.E.transpose(), Matrix3d::Identity()) << "body " << i;
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(b.E(b.E_row[static_cast<std::size_t>(k)], k), b.E_sign[k]);
+      g.bodies[i].E_perm = false;
+    }
+    const int n = c.dof();
+    SpatialWorkspace wc(c), wg(g);
+    rrb::SpatialStage sc(n), sg(n);
+    MatrixXd Mc(n, n), Mg(n, n);
+    VectorXd tc(n), tg(n);
+    std::mt19937 rng(108);
+    for (int s = 0; s < 20; ++s) {
+      SCOPED_TRACE("state " + std::to_string(s));
+      const VectorXd q = random_vector(rng, n, -2.8, 2.8), qd = random_vector(rng, n, -2.0, 2.0),
+                     qdd = random_vector(rng, n, -5.0, 5.0);
+      rrb::evaluate_stage(c, q, qd, wc, sc);
+      rrb::evaluate_stage(g, q, qd, wg, sg);
+      EXPECT_LE(max_abs(sc.M - sg.M), 1e-13 * max_abs(sg.M));
+      EXPECT_LE(max_abs(sc.h - sg.h), 1e-13 * max_abs(sg.h));
+      EXPECT_LE(max_abs(sc.J - sg.J), 1e-13 * max_abs(sg.J));
+      EXPECT_LE(max_abs(sc.Jdqd - sg.Jdqd), 1e-13 * max_abs(sg.Jdqd));
+      EXPECT_LE(max_abs(sc.R - sg.R), 1e-14);
+      rrb::mass_matrix(c, q, wc, Mc);
+      rrb::mass_matrix(g, q, wg, Mg);
+      EXPECT_LE(max_abs(Mc - Mg), 1e-13 * max_abs(Mg));
+      EXPECT_LE(max_abs(Mg - sg.M), 1e-13 * max_abs(Mg));
+      rrb::inverse_dynamics(c, q, qd, qdd, wc, tc);
+      rrb::inverse_dynamics(g, q, qd, qdd, wg, tg);
+      EXPECT_LE(max_abs(tc - tg), 1e-13 * max_abs(tg));
+      rrb::bias_forces(c, q, qd, wc, tc);
+      EXPECT_LE(max_abs(tc - sg.h), 1e-12 * max_abs(sg.h));
+    }
+  }
+}
+
+// Frames further than the tolerance from a signed permutation, and general rotations, are left
+// as they are on the general path.
+TEST(SpatialPermutation, OnlyNearPermutationsAreRounded) {
+  rrb::SpatialBody b;
+  b.E << 0.0, 0.0, -1.0, 1.0, 0.0, 0.0, 0.0, -1.0, 0.0;
+  ASSERT_TRUE(rrb::mark_signed_permutation(b));
+  EXPECT_EQ(b.E_row[0], 1);
+  EXPECT_EQ(b.E_row[1], 2);
+  EXPECT_EQ(b.E_row[2], 0);
+  EXPECT_EQ(b.E_sign, Vector3d(1.0, -1.0, -1.0));
+  const Matrix3d near = Eigen::AngleAxisd(1e-13, Vector3d(1, 2, 3).normalized()).toRotationMatrix() * b.E;
+  b.E = near;
+  EXPECT_TRUE(rrb::mark_signed_permutation(b));
+  EXPECT_LE(max_abs(b.E - near), 1e-12);
+  EXPECT_EQ(b.E.cwiseAbs().sum(), 3.0);
+  const Matrix3d far = Eigen::AngleAxisd(1e-9, Vector3d(1, 2, 3).normalized()).toRotationMatrix() * b.E;
+  b.E = far;
+  EXPECT_FALSE(rrb::mark_signed_permutation(b));
+  EXPECT_FALSE(b.E_perm);
+  EXPECT_EQ(b.E, far);
+  b.E = Eigen::AngleAxisd(0.7, Vector3d(1, 0, 0)).toRotationMatrix();
+  EXPECT_FALSE(rrb::mark_signed_permutation(b));
+  b.E.setIdentity();
+  b.E.col(1) = b.E.col(0);  // two columns on one axis: not a permutation
+  EXPECT_FALSE(rrb::mark_signed_permutation(b));
 }
 
 }  // namespace
