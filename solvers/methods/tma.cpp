@@ -341,8 +341,6 @@ class Tma final : public LocalMethod {
   StepResult plan(const StageData& s, EventLog& events) {
     const int n = static_cast<int>(s.q.size());
     tau_ref_ = tau_;
-    if (tau_ref_.cwiseAbs().minCoeff() == 0.0)
-      return StepResult::failure(Status::singular, "a reference torque is zero: its ratio is undefined");
     candidates_.clear();
     if (options_.pairs != PairRule::extremes) candidates_.push_back(consecutive_pairs());
     if (options_.pairs != PairRule::consecutive) candidates_.push_back(extreme_pairs(n));
@@ -351,8 +349,14 @@ class Tma final : public LocalMethod {
       for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b) candidates_.push_back({{a, b}});
     }
+    // A relation through a zero reference torque is undefined (its ratio divides by it): such sets
+    // are passed over (on an arm at rest a vertical first axis carries no torque at all).
+    const auto defined = [&](const std::vector<std::pair<int, int>>& c) {
+      return std::all_of(c.begin(), c.end(), [&](const auto& ab) { return tau_ref_[ab.first] != 0.0 && tau_ref_[ab.second] != 0.0; });
+    };
     double best = -1.0;
     for (const auto& c : candidates_) {
+      if (!defined(c)) continue;
       set_relations(c);
       const double rc = candidates_.size() > 1 ? eq7_rcond(s) : 1.0;
       if (rc > best) {
@@ -360,6 +364,8 @@ class Tma final : public LocalMethod {
         pairs_ = c;
       }
     }
+    if (best < 0.0)
+      return StepResult::failure(Status::singular, "a reference torque of every candidate pair is zero: its ratio is undefined");
     set_relations(pairs_);
     planned_ = true;
     Event e{s.t, "plan", {}};
