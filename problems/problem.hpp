@@ -18,6 +18,10 @@ enum class TaskKind { planar_position, position, pose };
 
 // The task's dimension m: the number of rows of J q_ddot = b.
 inline int task_dim(TaskKind k) { return k == TaskKind::planar_position ? 2 : k == TaskKind::position ? 3 : 6; }
+// Its name in results files: "planar-position", "position" or "pose".
+inline const char* task_name(TaskKind k) {
+  return k == TaskKind::planar_position ? "planar-position" : k == TaskKind::position ? "position" : "pose";
+}
 
 struct Problem {
   std::string name;         // from the file's "name"

@@ -39,7 +39,10 @@ void evaluate_stage(const Problem& p, double t, int piece, const Ref<const Vecto
     s.M = st.M;
     s.h = st.h;
   }
-  s.b = s.des.xdd - s.Jdqd;
+  // b = [x_ddot_des - (J_dot q_dot)_lin ; w_dot_des - (J_dot q_dot)_ang], open loop (eq. 4).
+  const int k = static_cast<int>(s.des.xdd.size());
+  s.b.head(k) = s.des.xdd - s.Jdqd.head(k);
+  if (s.m > k) s.b.tail(3) = s.des.wd - s.Jdqd.tail(3);
 }
 
 }  // namespace rrb

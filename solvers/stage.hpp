@@ -25,7 +25,8 @@ struct StageData {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // the tip rotation (identity in the plane)
   MatrixXd J;                                       // m x n
   TaskVector Jdqd;                                  // J_dot q_dot (m)
-  TaskVector b;  // X_ddot_des - J_dot q_dot: the acceleration-level task J q_ddot = b (eq. 4)
+  TaskVector b;  // X_ddot_des - J_dot q_dot: the acceleration-level task J q_ddot = b (eq. 4); for a
+                 // pose, its last 3 rows w_dot_des - (J_dot q_dot)_ang
   MatrixXd M;    // n x n, M(q)
   VectorXd h;    // n, h(q, q_dot): Coriolis, centrifugal, gravity
 };

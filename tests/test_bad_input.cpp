@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include "bench/record/results_io.hpp"
 #include "run_rrbench.hpp"
 
 #include <cstdio>
@@ -212,7 +213,8 @@ TEST(BadInput, MalformedResultsFilesAreRefused) {
   run_case(dir / "v-missing.json", nlohmann::json{{"runs", nlohmann::json::array({good})}}.dump(),
            "/schema_version: expected this required field");
   run_case(dir / "v-99.json", nlohmann::json{{"schema_version", 99}, {"runs", nlohmann::json::array({good})}}.dump(),
-           "/schema_version: expected an integer in [1, 5]");
+           "/schema_version: expected an integer in [" + std::to_string(rrb::kOldestSchemaVersion) + ", " +
+               std::to_string(rrb::kSchemaVersion) + "]");
   EXPECT_GT(n, 0u);
   fs::remove_all(dir);
 }

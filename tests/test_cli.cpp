@@ -7,6 +7,7 @@
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "bench/record/results_io.hpp"
 #include "run_rrbench.hpp"
 
 #include <chrono>
@@ -62,7 +63,7 @@ TEST_F(Cli, RunWritesTheResultsSchema) {
   ASSERT_EQ(o.status, 0) << o.text;
   EXPECT_NE(o.text.find("| paper-3r | hs-pinv | ok |"), std::string::npos) << o.text;
   const auto j = nlohmann::json::parse(slurp(out));
-  EXPECT_EQ(j["schema_version"], 5);
+  EXPECT_EQ(j["schema_version"], rrb::kSchemaVersion);
   for (const char* k : {"git_commit", "date", "compiler", "cxx_flags", "build_type", "cpu_model", "libraries"})
     EXPECT_TRUE(j["provenance"].contains(k)) << k;
   for (const char* k : {"eigen", "ipopt", "nlopt"}) EXPECT_TRUE(j["provenance"]["libraries"].contains(k)) << k;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "bench/record/csv.hpp"
@@ -24,6 +25,7 @@ RunRecord full_record() {
   r.problem = "p";
   r.problem_sha256 = std::string(64, 'c');
   r.dof = 3;
+  r.task = "pose";
   r.method = "tma";
   r.label = "tma:r=0.3";
   r.kind = RunKind::whole_path;
@@ -31,7 +33,7 @@ RunRecord full_record() {
   r.repeat = 4;
   r.status = Status::not_converged;
   r.message = "t = 0.1 s: why";
-  r.summary = {0.1, 0.2, 0.3, 0.4, 0.5, 0.75, 1e-9, 2e-10, 11, 12, 2, 5, 0.125, {1.5, 2.5, 3.5}, 0.25, 0.01, 0.02, 0.03};
+  r.summary = {0.1, 0.2, 0.3, 0.4, 0.5, 0.75, 1e-9, 2e-10, 3e-4, 1e-4, 11, 12, 2, 5, 0.125, {1.5, 2.5, 3.5}, 0.25, 0.01, 0.02, 0.03};
   r.gap.peak = 1.25;
   r.gap.peak_optimum = "ipopt-inf-global";
   r.gap.sum_squares = 1.5;
@@ -69,6 +71,7 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
   EXPECT_EQ(a.problem, b.problem);
   EXPECT_EQ(a.problem_sha256, b.problem_sha256);
   EXPECT_EQ(a.dof, b.dof);
+  EXPECT_EQ(a.task, b.task);
   EXPECT_EQ(a.method, b.method);
   EXPECT_EQ(a.label, b.label);
   EXPECT_EQ(a.kind, b.kind);
@@ -86,6 +89,8 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
                       {s.tau_norm_sq_integral, t.tau_norm_sq_integral},
                       {s.path_error_max, t.path_error_max},
                       {s.path_error_rms, t.path_error_rms},
+                      {s.orientation_error_max, t.orientation_error_max},
+                      {s.orientation_error_rms, t.orientation_error_rms},
                       {s.joint_limit_excursion_max, t.joint_limit_excursion_max},
                       {s.time_per_step.median_us, t.time_per_step.median_us},
                       {s.time_per_step.p95_us, t.time_per_step.p95_us},
@@ -132,6 +137,9 @@ void expect_same(const RunRecord& a, const RunRecord& b) {
     EXPECT_EQ(a.series.eps, b.series.eps);
     EXPECT_EQ(a.series.beta, b.series.beta);
     EXPECT_EQ(a.series.path_error, b.series.path_error);
+    EXPECT_EQ(a.series.orientation_error, b.series.orientation_error);
+    EXPECT_EQ(a.series.q_min, b.series.q_min);
+    EXPECT_EQ(a.series.q_max, b.series.q_max);
     for (auto [x, y] : {std::pair{&a.series.q, &b.series.q},
                         {&a.series.qd, &b.series.qd},
                         {&a.series.qdd, &b.series.qdd},
@@ -161,6 +169,10 @@ TEST(RecordJson, EveryFieldRoundTrips) {
   // Inline series (between processes) round-trip too, bit for bit (doubles are written exactly).
   RunRecord s = r;
   s.series = small_series(3, 5);
+  expect_same(s, run_from_json(JsonField(run_to_json(s), "mem")));
+  s.series.orientation_error = {0.0, 1e-9, 2e-9, 3e-9, 4e-9};  // a pose task's
+  s.series.q_min = Eigen::Vector3d(-1.0, -std::numeric_limits<double>::infinity(), 0.0);  // joint 2 continuous
+  s.series.q_max = Eigen::Vector3d(1.0, std::numeric_limits<double>::infinity(), 0.5);
   expect_same(s, run_from_json(JsonField(run_to_json(s), "mem")));
   // Detail stored beside a results file: the ids, and no events in the run.
   RunRecord b = r;
@@ -228,15 +240,31 @@ TEST_F(Record, ARealRunRoundTripsThroughAFileWithItsDetailBeside) {
   EXPECT_EQ(bare.events_id, r.events_id);
 }
 
-// A record as a file before version 5 holds it, and its JSON: no integral of |tau'|^2 (read as 0).
-RunRecord record_before_schema_5() {
+// A record as a file before version 6 holds it, and its JSON: no orientation error (read as 0).
+RunRecord record_before_schema_6() {
   RunRecord r = full_record();
+  r.summary.orientation_error_max = 0.0;
+  r.summary.orientation_error_rms = 0.0;
+  r.task.clear();
+  return r;
+}
+
+void drop_orientation_error(nlohmann::json& run) {
+  run.erase("task");
+  run["summary"].erase("orientation_error_max");
+  run["summary"].erase("orientation_error_rms");
+}
+
+// Before version 5: no integral of |tau'|^2 (read as 0) and no gap either.
+RunRecord record_before_schema_5() {
+  RunRecord r = record_before_schema_6();
   r.summary.tau_norm_sq_integral = 0.0;
   r.gap = OptimumGap{};
   return r;
 }
 
 void drop_sq_integral(nlohmann::json& run) {
+  drop_orientation_error(run);
   run["summary"].erase("tau_norm_sq_integral");
   run.erase("gap");
 }
@@ -337,24 +365,31 @@ TEST_F(Record, SchemaVersionThreeStillReads) {
   }
 }
 
-TEST_F(Record, SchemaVersionFourStillReads) {
-  // Version 4: no integral of |tau'|^2 in the summary (it reads as 0) and no gap; everything else as in 5.
-  const RunRecord r = full_record();
-  nlohmann::json run = run_to_json(r);
-  ASSERT_TRUE(run["summary"].contains("tau_norm_sq_integral"));
-  drop_sq_integral(run);
-  const nlohmann::json doc = {{"schema_version", 4}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
-  const ResultsDocument d = document_from_json(doc, "v4.json");
-  ASSERT_EQ(d.runs.size(), 1u);
-  expect_same(record_before_schema_5(), d.runs[0]);
-  // Version 5 requires it.
-  nlohmann::json v5 = doc;
-  v5["schema_version"] = 5;
-  try {
-    document_from_json(v5, "v5.json");
-    ADD_FAILURE() << "a version-5 summary without tau_norm_sq_integral was accepted";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.pointer(), "/runs/0/summary/tau_norm_sq_integral") << e.what();
+// Versions 4 and 5 still read, each without what the next added; the next requires it.
+TEST_F(Record, SchemaVersionsFourAndFiveStillRead) {
+  struct Case {
+    int version;
+    void (*drop)(nlohmann::json&);
+    RunRecord (*expected)();
+    const char* required_next;  // the field the version after requires
+  };
+  for (const Case& c : {Case{4, drop_sq_integral, record_before_schema_5, "/runs/0/summary/tau_norm_sq_integral"},
+                        Case{5, drop_orientation_error, record_before_schema_6, "/runs/0/summary/orientation_error_max"}}) {
+    SCOPED_TRACE(c.version);
+    nlohmann::json run = run_to_json(full_record());
+    c.drop(run);
+    const nlohmann::json doc = {{"schema_version", c.version}, {"provenance", {{"version", "0.1.0"}}}, {"runs", {run}}};
+    const ResultsDocument d = document_from_json(doc, "old.json");
+    ASSERT_EQ(d.runs.size(), 1u);
+    expect_same(c.expected(), d.runs[0]);
+    nlohmann::json next = doc;
+    next["schema_version"] = c.version + 1;
+    try {
+      document_from_json(next, "next.json");
+      ADD_FAILURE() << "a version-" << c.version + 1 << " summary without " << c.required_next << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.pointer(), c.required_next) << e.what();
+    }
   }
 }
 

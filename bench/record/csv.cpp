@@ -28,6 +28,8 @@ const char* kSummaryColumns[] = {"eps_mean",
                                  "tau_norm_sq_integral",
                                  "path_error_max",
                                  "path_error_rms",
+                                 "orientation_error_max",
+                                 "orientation_error_rms",
                                  "steps",
                                  "nodes",
                                  "limit_violations",
@@ -87,7 +89,7 @@ std::string runs_csv(const std::vector<RunRecord>& runs, const nlohmann::json& d
     if (r.measured) {
       for (double v :
            {s.eps_mean, s.eps_max, s.beta_mean, s.beta_max, s.tau_norm_peak, s.tau_norm_sq_integral, s.path_error_max,
-            s.path_error_rms})
+            s.path_error_rms, s.orientation_error_max, s.orientation_error_rms})
         row.push_back(number(v));
       for (int v : {s.steps, s.nodes, s.limit_violations, s.joint_limit_nodes}) row.push_back(std::to_string(v));
       for (double v :

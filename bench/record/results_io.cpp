@@ -1,6 +1,7 @@
 #include "bench/record/results_io.hpp"
 
 #include <filesystem>
+#include <cmath>
 #include <limits>
 
 #include "bench/record/atomic_file.hpp"
@@ -59,6 +60,8 @@ json summary_to_json(const RunSummary& s) {
           {"tau_norm_sq_integral", s.tau_norm_sq_integral},
           {"path_error_max", s.path_error_max},
           {"path_error_rms", s.path_error_rms},
+          {"orientation_error_max", s.orientation_error_max},
+          {"orientation_error_rms", s.orientation_error_rms},
           {"steps", s.steps},
           {"nodes", s.nodes},
           {"limit_violations", s.limit_violations},
@@ -84,6 +87,10 @@ RunSummary summary_from_json(const JsonField& f, int schema_version) {
   if (schema_version >= 5) s.tau_norm_sq_integral = f.at("tau_norm_sq_integral").non_negative();
   s.path_error_max = f.at("path_error_max").number();
   s.path_error_rms = f.at("path_error_rms").number();
+  if (schema_version >= 6) {  // before 6 no task had an orientation: 0
+    s.orientation_error_max = f.at("orientation_error_max").non_negative();
+    s.orientation_error_rms = f.at("orientation_error_rms").non_negative();
+  }
   s.steps = f.at("steps").integer(0, kMaxInt);
   s.nodes = f.at("nodes").integer(0, kMaxInt);
   s.limit_violations = f.at("limit_violations").integer(0, kMaxInt);
@@ -208,7 +215,7 @@ bool is_sha256_hex(const std::string& s) {
 
 json series_to_json(const Series& ser) {
   json x = matrix_columns(ser.x);
-  return {{"t", ser.t},
+  json j = {{"t", ser.t},
           {"q", matrix_columns(ser.q)},
           {"qd", matrix_columns(ser.qd)},
           {"qdd", matrix_columns(ser.qdd)},
@@ -218,11 +225,20 @@ json series_to_json(const Series& ser) {
           {"beta", ser.beta},
           {"x", x},
           {"path_error", ser.path_error}};
+  if (!ser.orientation_error.empty()) j["orientation_error"] = ser.orientation_error;
+  if (ser.q_min.size() > 0) {  // per joint [min, max], null for an unbounded side
+    json r = json::array();
+    const auto bound = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    for (Eigen::Index i = 0; i < ser.q_min.size(); ++i) r.push_back({bound(ser.q_min[i]), bound(ser.q_max[i])});
+    j["q_range"] = r;
+  }
+  return j;
 }
 
 Series series_from_json(const JsonField& f, int dof) {
   if (!f.json().is_object()) f.fail("a series object");
-  f.only_keys({"t", "q", "qd", "qdd", "tau", "tau_norm", "eps", "beta", "x", "path_error"});
+  f.only_keys({"t", "q", "qd", "qdd", "tau", "tau_norm", "eps", "beta", "x", "path_error", "orientation_error",
+               "q_range"});
   Series s;
   const JsonField t = f.at("t");
   if (!t.json().is_array() || t.size() == 0) t.fail("a non-empty array of node times");
@@ -231,6 +247,7 @@ Series series_from_json(const JsonField& f, int dof) {
   s.eps = numbers_of_length(f.at("eps"), nodes);
   s.beta = numbers_of_length(f.at("beta"), nodes);
   s.path_error = numbers_of_length(f.at("path_error"), nodes);
+  if (auto v = f.find("orientation_error")) s.orientation_error = numbers_of_length(*v, nodes);
   const int n = dof > 0 ? dof : -1;
   s.q = matrix_from_columns(f.at("q"), nodes, n);
   const int rows = static_cast<int>(s.q.rows());
@@ -239,6 +256,19 @@ Series series_from_json(const JsonField& f, int dof) {
   s.tau = matrix_from_columns(f.at("tau"), nodes, rows);
   s.tau_norm = matrix_from_columns(f.at("tau_norm"), nodes, rows);
   s.x = matrix_from_columns(f.at("x"), nodes, -1);
+  if (auto r = f.find("q_range")) {
+    if (!r->json().is_array() || static_cast<int>(r->size()) != rows) r->fail("an array of " + std::to_string(rows) + " [min, max] pairs");
+    s.q_min.resize(rows);
+    s.q_max.resize(rows);
+    for (int i = 0; i < rows; ++i) {
+      const JsonField pair = r->at(static_cast<std::size_t>(i));
+      if (!pair.json().is_array() || pair.size() != 2) pair.fail("a [min, max] pair (null: unbounded)");
+      const JsonField lo = pair.at(std::size_t{0}), hi = pair.at(std::size_t{1});
+      s.q_min[i] = lo.json().is_null() ? -std::numeric_limits<double>::infinity() : lo.number();
+      s.q_max[i] = hi.json().is_null() ? std::numeric_limits<double>::infinity() : hi.number();
+      if (!(s.q_min[i] <= s.q_max[i])) pair.fail("min <= max");
+    }
+  }
   return s;
 }
 
@@ -273,6 +303,7 @@ json run_to_json(const RunRecord& r) {
             {"repeat", r.repeat},
             {"status", std::string(to_string(r.status))},
             {"message", r.message}};
+  if (!r.task.empty()) j["task"] = r.task;
   if (r.measured) j["summary"] = summary_to_json(r.summary);
   if (!r.gap.empty()) j["gap"] = gap_to_json(r.gap);
   j["counters"] = r.counters;
@@ -303,6 +334,11 @@ RunRecord run_from_json(const JsonField& f, int schema_version) {
   r.problem = f.at("problem").string();
   if (auto v = f.find("problem_sha256")) r.problem_sha256 = v->string();
   if (auto v = f.find("dof")) r.dof = v->integer(0, 100000);
+  if (auto v = f.find("task")) {
+    r.task = v->string();
+    if (r.task != "planar-position" && r.task != "position" && r.task != "pose")
+      v->fail("\"planar-position\", \"position\" or \"pose\"");
+  }
   const char* method_key = schema_version >= 2 ? "method" : "solver";
   r.method = f.at(method_key).string();
   if (r.method.empty()) f.at(method_key).fail("a method name");

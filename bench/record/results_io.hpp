@@ -27,7 +27,10 @@ namespace rrb {
 //    the status "diverged" (filed as solver_error before).
 // 5: the summary's tau_norm_sq_integral (absent before: read as 0) and each run's gap to the
 //    problem's optimum, "gap" (absent before: no gap).
-inline constexpr int kSchemaVersion = 5;
+// 6: the summary's orientation_error_max and orientation_error_rms (absent before: read as 0, as
+//    for a task without an orientation), the series' orientation_error (pose tasks) and q_range
+//    (arms), and each run's "task".
+inline constexpr int kSchemaVersion = 6;
 inline constexpr int kOldestSchemaVersion = 1;
 
 // One run as JSON, with the series and events the record holds (a run passed between processes

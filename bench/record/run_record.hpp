@@ -19,8 +19,10 @@ namespace rrb {
 // column per node (n rows; x has one row per task coordinate).
 struct Series {
   std::vector<double> t, eps, beta, path_error;
+  std::vector<double> orientation_error;  // rad, pose tasks only (empty otherwise)
   Eigen::MatrixXd q, qd, qdd, tau, tau_norm;
   Eigen::MatrixXd x;
+  Eigen::VectorXd q_min, q_max;  // the joints' position ranges (+-inf: none); empty for a robot without
   bool empty() const { return t.empty(); }
 };
 
@@ -33,6 +35,8 @@ struct RunSummary {
   double tau_norm_peak = 0.0;                         // max over nodes and joints of |tau'|
   double tau_norm_sq_integral = 0.0;                  // s: integral over time of |tau'|^2 (trapezoidal, over the nodes)
   double path_error_max = 0.0, path_error_rms = 0.0;  // m
+  double orientation_error_max = 0.0;                 // rad: angle of R_des^T R (0 unless a pose task)
+  double orientation_error_rms = 0.0;                 // rad
   int steps = 0;                                      // integration steps taken
   int nodes = 0;                                      // nodes measured (steps + 1 for a finished run)
   int limit_violations = 0;                           // nodes where some |tau'| > 1
@@ -63,6 +67,7 @@ struct RunRecord {
   // What ran on what.
   std::string problem, problem_sha256;
   int dof = 0;
+  std::string task;    // task_name() of the problem's task; empty in files before schema 6
   std::string method;  // registered name
   std::string label;   // as the user wrote it, e.g. "tma:r=0.3"
   RunKind kind = RunKind::local;

@@ -1,5 +1,6 @@
 #include "bench/record/table.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "problems/io/text.hpp"
@@ -23,21 +24,26 @@ std::string gap_cell(const OptimumGap& g) {
 }  // namespace
 
 std::string markdown_table(const std::vector<RunRecord>& runs) {
+  // The orientation error has a column when some run is of a pose task (no other has one).
+  const bool oriented =
+      std::any_of(runs.begin(), runs.end(), [](const RunRecord& r) { return r.summary.orientation_error_max > 0.0; });
   std::ostringstream o;
   o << "| problem | method | status | eps mean | beta mean | peak abs(tau') | gap peak / sq | limit viol. "
-       "| range viol. (max) | path err max (m) | us/step median | us/step p95 | run (s) |\n"
-    << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       "| range viol. (max) | path err max (m) | "
+    << (oriented ? "orient. err max (rad) | " : "") << "us/step median | us/step p95 | run (s) |\n"
+    << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|" << (oriented ? "---:|" : "") << "---:|---:|---:|\n";
   for (const RunRecord& r : runs) {
     o << "| " << r.problem << " | " << (r.label.empty() ? r.method : r.label)
       << (r.kind == RunKind::whole_path ? " (whole path)" : "") << " | " << to_string(r.status) << " | ";
     if (!r.measured) {  // a suite cell that crashed or was killed measured nothing
-      o << "- | - | - | - | - | - | - | - | - | - |\n";
+      o << "- | - | - | - | - | - | - | - | - | - |" << (oriented ? " - |" : "") << "\n";
       continue;
     }
     const RunSummary& s = r.summary;
     o << format_cell(s.eps_mean) << " | " << format_cell(s.beta_mean) << " | " << format_cell(s.tau_norm_peak) << " | "
-      << gap_cell(r.gap) << " | " << s.limit_violations << " | " << range_cell(s) << " | " << format_cell(s.path_error_max, 3) << " | "
-      << format_cell(s.time_per_step.median_us, 3) << " | " << format_cell(s.time_per_step.p95_us, 3) << " | "
+      << gap_cell(r.gap) << " | " << s.limit_violations << " | " << range_cell(s) << " | " << format_cell(s.path_error_max, 3) << " | ";
+    if (oriented) o << format_cell(s.orientation_error_max, 3) << " | ";
+    o << format_cell(s.time_per_step.median_us, 3) << " | " << format_cell(s.time_per_step.p95_us, 3) << " | "
       << format_cell(s.time_total_s, 3) << " |\n";
   }
   return o.str();

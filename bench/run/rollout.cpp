@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "problems/load_measures.hpp"
+#include "problems/path/orientation.hpp"
 
 namespace rrb {
 namespace {
@@ -19,26 +20,40 @@ bool finite(const Eigen::Ref<const VectorXd>& v) { return v.allFinite(); }
 class NodeMeter {
  public:
   NodeMeter(const Problem& p, std::size_t max_nodes, bool series, RunRecord& rec)
-      : p_(p), series_(series), rec_(rec), tau_norm_(p.robot.dof()), ranges_(p.robot.has_position_limits()) {
+      : p_(p),
+        series_(series),
+        rec_(rec),
+        tau_norm_(p.robot.dof()),
+        ranges_(p.robot.has_position_limits()),
+        oriented_(p.task == TaskKind::pose) {
     if (!series) return;
     const auto N = static_cast<Eigen::Index>(max_nodes);
     const int n = p.robot.dof();
     Series& ser = rec.series;
     for (auto* v : {&ser.t, &ser.eps, &ser.beta, &ser.path_error}) v->reserve(max_nodes);
+    if (oriented_) ser.orientation_error.reserve(max_nodes);
     for (auto* m : {&ser.q, &ser.qd, &ser.qdd, &ser.tau, &ser.tau_norm}) m->resize(n, N);
     ser.x.resize(p.robot.point_dim(), N);  // the tip point
+    if (ranges_) {
+      ser.q_min = p.robot.q_min();
+      ser.q_max = p.robot.q_max();
+    }
   }
   // tau'(tau) and its peak, in the meter's buffer.
   double peak(const VectorXd& tau) {
     normalised_torque(p_.robot, tau, tau_norm_);
     return tau_norm_.cwiseAbs().maxCoeff();
   }
+  // R: the tip rotation; des: the path at t (its orientation read for a pose task only).
   void add(double t, const VectorXd& q, const VectorXd& qd, const VectorXd& qdd, const VectorXd& tau,
-           const PointVector& x, const PointVector& x_des) {
+           const PointVector& x, const Eigen::Matrix3d& R, const PathPoint& des) {
     RunSummary& sum = rec_.summary;
     const double pk = peak(tau);
     const double eps = load_mean(tau_norm_), beta = load_deviation(tau_norm_);
-    const double err = (x - x_des).norm();
+    const double err = (x - des.x).norm();
+    const double rot_err = oriented_ ? rotation_angle_between(des.R, R) : 0.0;
+    rot2_sum_ += rot_err * rot_err;
+    sum.orientation_error_max = std::max(sum.orientation_error_max, rot_err);
     // The integral of |tau'|^2 over time, by the trapezoidal rule over the nodes measured.
     const double sq = tau_norm_.squaredNorm();
     if (sum.nodes > 0) sum.tau_norm_sq_integral += 0.5 * (t - t_prev_) * (sq + sq_prev_);
@@ -67,6 +82,7 @@ class NodeMeter {
       ser.eps.push_back(eps);
       ser.beta.push_back(beta);
       ser.path_error.push_back(err);
+      if (oriented_) ser.orientation_error.push_back(rot_err);
       ser.q.col(c) = q;
       ser.qd.col(c) = qd;
       ser.qdd.col(c) = qdd;
@@ -82,6 +98,7 @@ class NodeMeter {
       sum.eps_mean = eps_sum_ / sum.nodes;
       sum.beta_mean = beta_sum_ / sum.nodes;
       sum.path_error_rms = std::sqrt(err2_sum_ / sum.nodes);
+      sum.orientation_error_rms = std::sqrt(rot2_sum_ / sum.nodes);
     }
     if (series_) {
       Series& ser = rec_.series;
@@ -96,8 +113,9 @@ class NodeMeter {
   bool series_;
   RunRecord& rec_;
   VectorXd tau_norm_;
-  bool ranges_;  // the robot has joint position ranges (a spatial arm; a planar chain has none)
-  double eps_sum_ = 0.0, beta_sum_ = 0.0, err2_sum_ = 0.0;
+  bool ranges_;    // the robot has joint position ranges (a spatial arm; a planar chain has none)
+  bool oriented_;  // a pose task: the orientation error is measured
+  double eps_sum_ = 0.0, beta_sum_ = 0.0, err2_sum_ = 0.0, rot2_sum_ = 0.0;
   double t_prev_ = 0.0, sq_prev_ = 0.0;  // the last node's time and |tau'|^2
 };
 
@@ -145,6 +163,7 @@ RunRecord measure_trajectory(const Problem& p, const Trajectory& traj, bool reco
   NodeMeter meter(p, traj.t.size(), record_series, rec);
   RobotWorkspace ws(p.robot);
   PointVector x;
+  Eigen::Matrix3d R;
   for (std::size_t k = 0; k < traj.t.size(); ++k) {
     const auto c = static_cast<Eigen::Index>(k);
     const VectorXd q = traj.q.col(c), qd = traj.qd.col(c), qdd = traj.qdd.col(c), tau = traj.tau.col(c);
@@ -153,8 +172,8 @@ RunRecord measure_trajectory(const Problem& p, const Trajectory& traj, bool reco
       rec.message = "t = " + format_number(traj.t[k]) + " s: the trajectory holds a non-finite value";
       break;
     }
-    tip_point(p.robot, q, ws, x);
-    meter.add(traj.t[k], q, qd, qdd, tau, x, p.path->eval(traj.t[k]).x);
+    tip_point(p.robot, q, ws, x, &R);
+    meter.add(traj.t[k], q, qd, qdd, tau, x, R, p.path->eval(traj.t[k]));
   }
   meter.finish();
   rec.summary.steps = std::max(0, rec.summary.nodes - 1);
@@ -178,7 +197,7 @@ RunRecord rollout(const Problem& p, LocalMethod& method, const RolloutOptions& o
   RunSummary& sum = rec.summary;
   NodeMeter meter(p, nodes.size(), options.record_series, rec);
   // Measures at a node from the first-stage values in s, a1 and tau.
-  auto record_node = [&](double t) { meter.add(t, s.q, s.qd, a1, tau, s.x, s.des.x); };
+  auto record_node = [&](double t) { meter.add(t, s.q, s.qd, a1, tau, s.x, s.R, s.des); };
   auto fail = [&](const StepResult& r, double t) {
     rec.status = r.status;
     rec.message = "t = " + format_number(t) + " s: " + r.message;

@@ -103,6 +103,7 @@ RunRecord execute_run(const Problem& p, const MethodSpec& spec, const RolloutOpt
   first.problem = p.name;
   first.problem_sha256 = p.sha256;
   first.dof = p.robot.dof();
+  first.task = task_name(p.task);
   first.method = spec.method;
   first.label = spec.label;
   first.options = std::move(option_values);
@@ -117,6 +118,7 @@ RunRecord unmeasured_run(const Problem& p, const MethodSpec& spec, int repeat, S
   r.problem = p.name;
   r.problem_sha256 = p.sha256;
   r.dof = p.robot.dof();
+  r.task = task_name(p.task);
   r.method = spec.method;
   r.label = spec.label;
   r.options = make_method(spec).options;

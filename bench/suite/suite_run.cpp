@@ -51,6 +51,7 @@ RunRecord cell_record(const Suite& suite, const SuiteCell& c) {
   r.problem = p.name;
   r.problem_sha256 = p.sha256;
   r.dof = p.robot.dof();
+  r.task = task_name(p.task);
   r.method = c.spec.method;
   r.label = c.spec.label;
   r.options = c.options;
@@ -65,6 +66,7 @@ void set_identity(RunRecord& r, const RunRecord& id) {
   r.problem = id.problem;
   r.problem_sha256 = id.problem_sha256;
   r.dof = id.dof;
+  r.task = id.task;
   r.method = id.method;
   r.label = id.label;
   r.options = id.options;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <Eigen/Geometry>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include "problems/io/json_input.hpp"
 #include "problems/io/text.hpp"
 #include "problems/model/urdf.hpp"
+#include "problems/path/orientation.hpp"
 
 namespace rrb {
 namespace {
@@ -93,7 +95,67 @@ TaskKind parse_task(const JsonField& root, const Robot& robot) {
     return TaskKind::planar_position;
   }
   if (!f || f->string() == "position") return TaskKind::position;
-  f->fail("\"position\" (pose tasks are not supported yet)");
+  if (f->string() == "pose") return TaskKind::pose;
+  f->fail("\"position\" or \"pose\"");
+}
+
+// "rpy": roll, pitch, yaw (rad) about fixed x, y, z, as URDF writes them: R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d parse_rpy(const JsonField& f) {
+  const Eigen::VectorXd a = f.vector(3);
+  return (Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(a[0], Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// "orientation" of a pose task: {"type": "constant", "rpy"} or {"type": "axis", "rpy" (at the
+// start), "axis" (a unit world vector), "segments": [{"t0", "t1", "angle": [coefficients]}]}, the
+// angle about the axis a piecewise polynomial in absolute time, continuous with its rate at joins,
+// from 0 to the duration.
+std::shared_ptr<const OrientationPath> parse_orientation(const JsonField& o, double duration) {
+  const JsonField type_field = o.at("type");
+  const std::string type = type_field.string();
+  if (type == "constant") {
+    o.only_keys({"type", "rpy", "note"});
+    return std::make_shared<OrientationPath>(parse_rpy(o.at("rpy")));
+  }
+  if (type != "axis") type_field.fail("\"constant\" or \"axis\"");
+  o.only_keys({"type", "rpy", "axis", "segments", "note"});
+  const Eigen::Vector3d axis = o.at("axis").vector(3);
+  if (std::abs(axis.norm() - 1.0) > 1e-9) o.at("axis").fail("a unit vector", "|axis| = " + fmt(axis.norm()));
+  const JsonField segs = o.at("segments");
+  if (segs.size() == 0 || segs.size() > kMaxSegments)
+    segs.fail("a non-empty array of at most " + std::to_string(kMaxSegments) + " segments");
+  std::vector<OrientationPath::Segment> v;
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const JsonField s = segs.at(k);
+    s.only_keys({"t0", "t1", "angle"});
+    OrientationPath::Segment seg{s.at("t0").number(), s.at("t1").number(), s.at("angle").numbers()};
+    if (seg.angle.size() > kMaxCoefficients)
+      s.at("angle").fail("at most " + std::to_string(kMaxCoefficients) + " coefficients",
+                         std::to_string(seg.angle.size()) + " coefficients");
+    if (k == 0 && std::abs(seg.t0) > kTimeTolerance) s.at("t0").fail("0 (the start of the problem)", fmt(seg.t0));
+    if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
+    if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
+      s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) + " (segments must be contiguous)",
+                      fmt(seg.t0));
+    v.push_back(std::move(seg));
+  }
+  if (v.back().t1 < duration - kTimeTolerance)
+    segs.at(v.size() - 1).at("t1").fail("the duration " + fmt(duration) + " or later", fmt(v.back().t1));
+  // Angle and rate continuous at each join (the angular acceleration may jump).
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    Eigen::Matrix3d Ra, Rb;
+    Eigen::Vector3d wa, wb, unused;
+    OrientationPath({}, axis, {v[k - 1]}).eval(v[k].t0, 0, Ra, wa, unused);
+    OrientationPath({}, axis, {v[k]}).eval(v[k].t0, 0, Rb, wb, unused);
+    if (rotation_angle_between(Ra, Rb) > kContinuityTolerance)
+      segs.at(k).fail("an angle at t0 equal to the previous segment's end",
+                      "a jump of " + fmt(rotation_angle_between(Ra, Rb)) + " rad");
+    if ((wa - wb).norm() > kContinuityTolerance)
+      segs.at(k).fail("an angular rate at t0 equal to the previous segment's end",
+                      "a jump of " + fmt((wa - wb).norm()) + " rad/s");
+  }
+  return std::make_shared<OrientationPath>(parse_rpy(o.at("rpy")), axis, std::move(v));
 }
 
 TimeLaw parse_time_law(const JsonField& f) {
@@ -162,8 +224,8 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration, int 
       p.only_keys(
           {"type", "centre", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0", "t1", "note"});
     else
-      p.only_keys({"type", "centre", "u", "v", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "t0",
-                   "t1", "note"});
+      p.only_keys({"type", "centre", "u", "v", "radius", "start_angle_deg", "start_angle", "revolutions", "law", "ramp",
+                   "t0", "t1", "note"});
     const auto [t0, t1] = parse_span(p, duration);
     double a0 = 0.0;
     if (p.has("start_angle_deg") && p.has("start_angle"))
@@ -175,8 +237,18 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration, int 
       const std::string s = l->string();
       if (s == "constant")
         law = TimeLaw::constant;
+      else if (s == "smooth-start" && dim == 3)
+        law = TimeLaw::smooth_start;
       else if (s != "quintic")
-        l->fail("\"quintic\" or \"constant\"");
+        l->fail(dim == 3 ? "\"quintic\", \"constant\" or \"smooth-start\"" : "\"quintic\" or \"constant\"");
+    }
+    // smooth-start: the ramp time (s), inside the circle's span.
+    double ramp = 0.0;
+    if (law == TimeLaw::smooth_start) {
+      ramp = p.at("ramp").positive();
+      if (!(ramp < t1 - t0)) p.at("ramp").fail("a ramp shorter than the circle's span " + fmt(t1 - t0) + " s", fmt(ramp));
+    } else if (p.has("ramp")) {
+      p.at("ramp").fail("no ramp (only the \"smooth-start\" law has one)");
     }
     if (dim == 2)
       return std::make_shared<CirclePath>(Eigen::Vector2d(p.at("centre").vector(2)), p.at("radius").positive(), a0,
@@ -188,7 +260,7 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration, int 
     if (std::abs(v.norm() - 1.0) > kOrthonormal) p.at("v").fail("a unit vector", "|v| = " + fmt(v.norm()));
     if (std::abs(u.dot(v)) > kOrthonormal) p.at("v").fail("a vector orthogonal to u", "u . v = " + fmt(u.dot(v)));
     return std::make_shared<CirclePath>(Eigen::Vector3d(p.at("centre").vector(3)), u, v, p.at("radius").positive(), a0,
-                                        p.at("revolutions").number(), t0, t1, law);
+                                        p.at("revolutions").number(), t0, t1, law, ramp);
   }
   type_field.fail("\"piecewise-polynomial\", \"line\" or \"circle\"");
 }
@@ -226,7 +298,7 @@ std::string sha256_hex(const std::string& bytes) {
 
 Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   const JsonField root(content, file);
-  root.only_keys({"name", "description", "robot", "task", "path", "initial", "duration", "dt"});
+  root.only_keys({"name", "description", "robot", "task", "path", "orientation", "initial", "duration", "dt"});
   Problem pb;
   pb.source = file;
   pb.content = content;
@@ -255,6 +327,10 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
     path_field.fail("a path starting at t = 0", "a start at t = " + fmt(pb.path->start_time()));
   if (pb.path->end_time() < pb.duration - kTimeTolerance)
     path_field.fail("a path covering the duration " + fmt(pb.duration), "an end at t = " + fmt(pb.path->end_time()));
+  if (pb.task == TaskKind::pose)
+    pb.path = std::make_shared<PosePath>(pb.path, parse_orientation(root.at("orientation"), pb.duration));
+  else if (root.has("orientation"))
+    root.at("orientation").fail("no orientation (only a \"pose\" task has one)");
 
   const JsonField init = root.at("initial");
   init.only_keys({"q", "q_deg", "qd"});
@@ -269,7 +345,8 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   RobotWorkspace ws(pb.robot);
   MatrixXd J;
   PointVector x0;
-  tip_point(pb.robot, pb.q0, ws, x0, nullptr, &J);
+  Eigen::Matrix3d R0;
+  tip_point(pb.robot, pb.q0, ws, x0, &R0, &J);
   const PathPoint p0 = pb.path->eval(0.0);
   if ((x0 - p0.x).norm() > kStartTolerance)
     init.at(init.has("q") ? "q" : "q_deg")
@@ -278,6 +355,20 @@ Problem parse_problem(const nlohmann::json& content, const std::string& file) {
   if ((v0 - p0.xd).norm() > kStartTolerance)
     (init.has("qd") ? init.at("qd") : init)
         .fail("joint rates with J qd0 = X_dot_des(0) = " + fmt(p0.xd) + " (to 1e-6 m/s)", "J qd0 = " + fmt(v0));
+  if (pb.task == TaskKind::pose) {  // and R(q0) = R_des(0), J_ang qd0 = w_des(0)
+    const double angle = rotation_angle_between(p0.R, R0);
+    if (angle > kStartTolerance)
+      init.at(init.has("q") ? "q" : "q_deg")
+          .fail("a configuration with the tip's orientation R(q0) = R_des(0) (to 1e-6 rad)",
+                "an orientation " + fmt(angle) + " rad away");
+    Matrix6Xd J6(6, n);
+    spatial_jacobian(*pb.robot.spatial(), pb.q0, *ws.spatial, J6);
+    const Eigen::Vector3d w0 = J6.bottomRows(3) * pb.qd0;
+    if ((w0 - p0.w).norm() > kStartTolerance)
+      (init.has("qd") ? init.at("qd") : init)
+          .fail("joint rates with J_ang qd0 = w_des(0) = " + fmt(Eigen::VectorXd(p0.w)) + " (to 1e-6 rad/s)",
+                "J_ang qd0 = " + fmt(Eigen::VectorXd(w0)));
+  }
   return pb;
 }
 

@@ -12,12 +12,24 @@ struct Scalar3 {
   double s = 0.0, sd = 0.0, sdd = 0.0;
 };
 
-// Time law on [t0, t1]; `piece` selects the half of a bang-bang law.
-Scalar3 time_law(TimeLaw law, double t, double t0, double t1, int piece) {
+// Time law on [t0, t1]; `piece` selects the half of a bang-bang law; `ramp` is smooth_start's.
+Scalar3 time_law(TimeLaw law, double t, double t0, double t1, int piece, double ramp = 0.0) {
   const double D = t1 - t0;
   const double u = (t - t0) / D;
   Scalar3 r;
-  if (law == TimeLaw::constant) {
+  if (law == TimeLaw::smooth_start) {
+    // Rate W (3 v^2 - 2 v^3) over the ramp (v = (t - t0) / ramp), then W; W makes s(t1) = 1. Both
+    // sides of the join agree in s, s' and s'' (= 0), so the side is taken from t alone.
+    const double W = 1.0 / (D - 0.5 * ramp), v = (t - t0) / ramp;
+    if (v < 1.0) {
+      r.s = W * ramp * v * v * v * (1.0 - 0.5 * v);
+      r.sd = W * v * v * (3.0 - 2.0 * v);
+      r.sdd = W * 6.0 * v * (1.0 - v) / ramp;
+    } else {
+      r.s = W * (t - t0 - 0.5 * ramp);
+      r.sd = W;
+    }
+  } else if (law == TimeLaw::constant) {
     r.s = u;
     r.sd = 1.0 / D;
   } else if (law == TimeLaw::quintic) {
@@ -233,13 +245,25 @@ CirclePath::CirclePath(Eigen::Vector2d centre, double radius, double start_angle
 }
 
 CirclePath::CirclePath(Eigen::Vector3d centre, Eigen::Vector3d u, Eigen::Vector3d v, double radius, double start_angle,
-                       double revolutions, double t0, double t1, TimeLaw law)
-    : centre_(centre), u_(u), v_(v), radius_(radius), start_angle_(start_angle), revolutions_(revolutions), law_(law) {
-  breaks_ = {t0, t1};
+                       double revolutions, double t0, double t1, TimeLaw law, double ramp)
+    : centre_(centre),
+      u_(u),
+      v_(v),
+      radius_(radius),
+      start_angle_(start_angle),
+      revolutions_(revolutions),
+      law_(law),
+      ramp_(ramp) {
+  if (law == TimeLaw::smooth_start) {
+    if (!(ramp > 0.0 && ramp < t1 - t0)) throw std::invalid_argument("circle: ramp outside (0, t1 - t0)");
+    breaks_ = {t0, t0 + ramp, t1};
+  } else {
+    breaks_ = {t0, t1};
+  }
 }
 
 PathPoint CirclePath::eval(double t, int /*piece*/) const {
-  const Scalar3 s = time_law(law_, t, breaks_.front(), breaks_.back(), 0);
+  const Scalar3 s = time_law(law_, t, breaks_.front(), breaks_.back(), 0, ramp_);
   const double span = 2.0 * std::numbers::pi * revolutions_;
   const double th = start_angle_ + span * s.s, thd = span * s.sd, thdd = span * s.sdd;
   // e = cos th u + sin th v points from the centre; f = de/dth = -sin th u + cos th v.
@@ -256,7 +280,7 @@ Path::DistanceRange CirclePath::distance_range(double a, double b) const {
   a = std::clamp(a, t0, t1);
   b = std::clamp(b, t0, t1);
   const double span = 2.0 * std::numbers::pi * revolutions_;
-  const auto theta = [&](double t) { return start_angle_ + span * time_law(law_, t, t0, t1, 0).s; };
+  const auto theta = [&](double t) { return start_angle_ + span * time_law(law_, t, t0, t1, 0, ramp_).s; };
   DistanceRange r;
   extend(r, true, a, eval(a).x);
   extend(r, false, b, eval(b).x);

@@ -18,6 +18,11 @@ struct PathPoint {
   PointVector x;    // m
   PointVector xd;   // m/s
   PointVector xdd;  // m/s^2
+  // A pose path's orientation (problems/path/orientation.hpp), world axes; unset otherwise.
+  bool oriented = false;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d w = Eigen::Vector3d::Zero();   // rad/s
+  Eigen::Vector3d wd = Eigen::Vector3d::Zero();  // rad/s^2
 };
 
 class Path {
@@ -72,7 +77,9 @@ class PiecewisePolynomialPath final : public Path {
 enum class TimeLaw {
   quintic,    // s = 10 u^3 - 15 u^4 + 6 u^5, u = (t - t0)/(t1 - t0): zero velocity and acceleration at the ends
   bang_bang,  // constant acceleration to the midpoint, constant deceleration after (two pieces)
-  constant    // s = u: constant rate, not at rest at the ends (circles only)
+  constant,   // s = u: constant rate, not at rest at the ends (circles only)
+  smooth_start  // from rest, the rate rises as a smoothstep over a ramp time, then stays constant to
+                // the end (circles only; two pieces, continuous in acceleration at the join)
 };
 
 class StraightLinePath final : public Path {
@@ -96,8 +103,9 @@ class CirclePath final : public Path {
  public:
   CirclePath(Eigen::Vector2d centre, double radius, double start_angle, double revolutions, double t0, double t1,
              TimeLaw law = TimeLaw::quintic);
+  // ramp: the smooth_start law's ramp time, 0 < ramp < t1 - t0 (unused by the other laws).
   CirclePath(Eigen::Vector3d centre, Eigen::Vector3d u, Eigen::Vector3d v, double radius, double start_angle,
-             double revolutions, double t0, double t1, TimeLaw law);
+             double revolutions, double t0, double t1, TimeLaw law, double ramp = 0.0);
   using Path::eval;
   int dim() const override { return static_cast<int>(centre_.size()); }
   PathPoint eval(double t, int piece) const override;
@@ -107,6 +115,7 @@ class CirclePath final : public Path {
   PointVector centre_, u_, v_;
   double radius_, start_angle_, revolutions_;
   TimeLaw law_;
+  double ramp_ = 0.0;
 };
 
 }  // namespace rrb
