@@ -39,8 +39,10 @@ rrb_add_test(test_suite test_suite.cpp)
 rrb_add_test(test_child_run test_child_run.cpp)
 rrb_add_test(test_record test_record.cpp)
 rrb_add_test(test_report test_report.cpp)
-find_package(PNG REQUIRED)  # the report test decodes the PNGs it checks
+rrb_add_test(test_report_arms test_report_arms.cpp)
+find_package(PNG REQUIRED)  # the report tests decode the PNGs they check (report_files.hpp)
 target_link_libraries(test_report PRIVATE PNG::PNG)
+target_link_libraries(test_report_arms PRIVATE PNG::PNG)
 # The spatial model (problems/model/): invariants, two independent engines, the bad-URDF corpus.
 rrb_add_test(test_spatial_model test_spatial_model.cpp)
 rrb_add_test(test_spatial_mujoco test_spatial_mujoco.cpp)

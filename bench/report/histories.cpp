@@ -1,4 +1,5 @@
-// Histories: per run a 2x2 figure (torques, load sharing, path error, joint angles), and per
+// Histories: per run a 2x2 figure (torques, load sharing, path error, joint angles or, on an arm
+// with joint ranges, positions within the ranges), and per
 // problem the methods against each other (one overlay per quantity). Curves that coincide are drawn
 // once with a joint legend entry; more than kPanelMethods curves are split into panels by family.
 #include <algorithm>
@@ -31,7 +32,14 @@ struct HistoryColumns {
   int path_error() const { return n + 4; }
   int peak() const { return n + 5; }
   int q(int i) const { return n + 6 + i; }
+  int orientation_error() const { return 2 * n + 6; }  // NaN for a task without an orientation
+  int range_excursion() const { return 2 * n + 7; }    // rad: largest q_i beyond its range (0 inside; NaN: no ranges)
+  int q_in_range(int i) const { return 2 * n + 8 + i; }  // (q_i - q_min) / (q_max - q_min); NaN: no range
+  int count() const { return 3 * n + 7; }
 };
+
+bool oriented(const Run& r) { return !r.record->series.orientation_error.empty(); }
+bool ranged(const Run& r) { return r.record->series.q_min.size() == r.joints; }
 
 std::string using_cols(int x, int y) { return std::to_string(x) + ":" + std::to_string(y); }
 
@@ -43,8 +51,9 @@ std::vector<std::vector<double>> history_columns(const Run& r, std::size_t* floo
   const Series& s = r.record->series;
   const std::size_t nodes = s.t.size();
   const int n = r.joints;
-  std::vector<std::vector<double>> cols(static_cast<std::size_t>(2 * n + 5), std::vector<double>(nodes));
   const HistoryColumns c{n};
+  std::vector<std::vector<double>> cols(static_cast<std::size_t>(c.count()), std::vector<double>(nodes));
+  const bool has_ranges = ranged(r), has_orientation = oriented(r);
   auto col = [&](int one_based) -> std::vector<double>& { return cols[static_cast<std::size_t>(one_based - 1)]; };
   if (floored) *floored = 0;
   for (std::size_t k = 0; k < nodes; ++k) {
@@ -63,6 +72,19 @@ std::vector<std::vector<double>> history_columns(const Run& r, std::size_t* floo
     if (floored && e <= kPathErrorFloor) ++*floored;
     col(c.path_error())[k] = std::isfinite(e) ? std::max(e, kPathErrorFloor) : e;
     col(c.peak())[k] = peak;
+    // Zeros on the logarithmic axis at the path error's floor (its own count is not kept).
+    col(c.orientation_error())[k] = has_orientation ? std::max(s.orientation_error[k], kPathErrorFloor) : kNaN;
+    double excursion = has_ranges ? 0.0 : kNaN;
+    for (int i = 0; i < n; ++i) {
+      double in_range = kNaN;
+      if (has_ranges) {
+        const double q = s.q(i, kk), lo = s.q_min[i], hi = s.q_max[i];
+        excursion = std::max({excursion, lo - q, q - hi});
+        if (std::isfinite(lo) && std::isfinite(hi) && hi > lo) in_range = (q - lo) / (hi - lo);
+      }
+      col(c.q_in_range(i))[k] = in_range;
+    }
+    col(c.range_excursion())[k] = excursion;
   }
   return cols;
 }
@@ -72,6 +94,9 @@ std::size_t write_history(Report& rep, const Run& r) {
   for (int i = 0; i < r.joints; ++i) header.push_back("tau_norm_" + std::to_string(i + 1));
   for (const char* h : {"eps", "beta", "path_error_m_floored", "peak_abs_tau_norm"}) header.push_back(h);
   for (int i = 0; i < r.joints; ++i) header.push_back("q_" + std::to_string(i + 1) + "_deg");
+  header.push_back("orientation_error_rad");
+  header.push_back("range_excursion_rad");
+  for (int i = 0; i < r.joints; ++i) header.push_back("q_" + std::to_string(i + 1) + "_in_range");
   std::size_t floored = 0;
   gnuplot::write_data(rep.data(history_file(r)), header, history_columns(r, &floored));
   return floored;
@@ -128,12 +153,29 @@ void history_figure(Report& rep, const Run& r, std::size_t floored) {
                                                  : "");
   err.ylabel = "|f(q) - X_des| (m)";
   err.logy = 10;
-  err.lines = {{file, using_cols(c.t(), c.path_error()), "", "", line_style(0)}};
-  q.title = "joint angles";
-  q.ylabel = "q_i (deg)";
-  for (int i = 0; i < r.joints; ++i)
-    q.lines.push_back({file, using_cols(c.t(), c.q(i)), "", "joint " + std::to_string(i + 1),
-                       line_style(static_cast<std::size_t>(i))});
+  err.lines = {{file, using_cols(c.t(), c.path_error()), "", oriented(r) ? "position (m)" : "", line_style(0)}};
+  if (oriented(r)) {
+    err.title = "path error: position and orientation" + err.title.substr(std::string("path error").size());
+    err.ylabel = "|f(q) - X_des| (m), angle of R_des^T R (rad)";
+    err.lines.push_back({file, using_cols(c.t(), c.orientation_error()), "", "orientation (rad)", line_style(1)});
+  }
+  if (ranged(r)) {
+    // On an arm with joint ranges: where each joint is within its range (outside [0, 1]: out of range).
+    q.title = "joint positions within their ranges (grey: the range's ends)";
+    q.ylabel = "(q_i - q_min,i) / (q_max,i - q_min,i) (1)";
+    q.settings = {"set offsets 0, 0, graph 0.05, graph 0.05"};
+    for (int i = 0; i < r.joints; ++i)
+      q.lines.push_back({file, using_cols(c.t(), c.q_in_range(i)), "", "joint " + std::to_string(i + 1),
+                         line_style(static_cast<std::size_t>(i))});
+    q.lines.push_back({"", "", "0", "", "lines lw 1 lc rgb '#888888' dt 2"});
+    q.lines.push_back({"", "", "1", "", "lines lw 1 lc rgb '#888888' dt 2"});
+  } else {
+    q.title = "joint angles";
+    q.ylabel = "q_i (deg)";
+    for (int i = 0; i < r.joints; ++i)
+      q.lines.push_back({file, using_cols(c.t(), c.q(i)), "", "joint " + std::to_string(i + 1),
+                         line_style(static_cast<std::size_t>(i))});
+  }
   for (Panel* p : {&tau, &load, &err, &q}) p->xlabel = "t (s)";
   f.panels = {tau, load, err, q};
   rep.figure(f,
@@ -257,6 +299,20 @@ void overlay_figures(Report& rep, const std::string& problem, const std::vector<
        "Exact methods sit at rounding level; approximate ones show their tracking error.", &HistoryColumns::path_error,
        true}};
   for (const Overlay& o : overlays) overlay_figure(rep, problem, runs, o, floored);
+  // A pose task's orientation error; an arm's joint ranges.
+  if (std::all_of(runs.begin(), runs.end(), [](const Run* r) { return oriented(*r); }))
+    overlay_figure(rep, problem, runs,
+                   {"orientation-error", "orientation error", "angle of R_des^T R (rad, log scale)",
+                    "The pose task's rotation rows: exact methods sit at rounding level.",
+                    &HistoryColumns::orientation_error, true},
+                   false);
+  if (std::all_of(runs.begin(), runs.end(), [](const Run* r) { return ranged(*r); }))
+    overlay_figure(rep, problem, runs,
+                   {"range-excursion", "joint-range excursion", "largest q_i beyond its range (rad)",
+                    "Zero while every joint is within its range; a method above zero drives a joint where the real "
+                    "arm cannot go, whatever its torques.",
+                    &HistoryColumns::range_excursion, false},
+                   false);
 }
 
 // Of each method's runs, the one at its default options, else the first.

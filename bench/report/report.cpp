@@ -178,6 +178,7 @@ void write_report(const ResultsDocument& document, const std::string& results_na
   section_overview(rep, document, results_name, runs);
   section_across_problems(rep, runs);
   section_gaps(rep, runs);
+  section_arms(rep, runs);
   section_scaling(rep, runs);
   section_paper_tables(rep, runs, sweeps);  // TMA's: the paper's Tables 1 and 2 and Table 2's figure
   section_sweeps(rep, sweeps);

@@ -1,6 +1,6 @@
 // What the report's sections share (private to bench/report/): the runs with what the report
 // derives from each record, the report being written, formatting, and the per-method styles.
-// Each section is one file: overview.cpp, across_problems.cpp, gaps.cpp, scaling.cpp, sweeps.cpp,
+// Each section is one file: overview.cpp, across_problems.cpp, gaps.cpp, arms.cpp, scaling.cpp, sweeps.cpp,
 // histories.cpp, paper_tables.cpp; report.cpp calls them in order.
 #pragma once
 
@@ -138,6 +138,8 @@ void section_overview(Report& rep, const ResultsDocument& doc, const std::string
                       const std::vector<Run>& runs);
 void section_across_problems(Report& rep, const std::vector<Run>& runs);
 void section_gaps(Report& rep, const std::vector<Run>& runs);
+bool on_arm(const Run& r);  // a run of a spatial arm's problem (a position or pose task)
+void section_arms(Report& rep, const std::vector<Run>& runs);
 void section_scaling(Report& rep, const std::vector<Run>& runs);
 void section_paper_tables(Report& rep, const std::vector<Run>& runs, const std::vector<Sweep>& sweeps);
 void section_sweeps(Report& rep, const std::vector<Sweep>& sweeps);
