@@ -23,19 +23,23 @@ RRBENCH = $(BUILD)/bench/rrbench
 run: build
 	$(RRBENCH) suite paper --rerun --out results/latest.json
 
-# Regenerates what results/ holds from the code as it is: the paper and baselines suites, their
-# report (results/report/index.md and plots), the paper note, and the README's headline table and
-# gap table (the baselines' gaps to the optima). The
+# Regenerates what results/ holds from the code as it is: the paper, baselines (planar problems),
+# spatial (the arms, with series) and damping suites, their report (results/report/index.md and
+# plots), the paper note, and the README's headline table, gap table (the baselines' gaps to the
+# optima) and arms table (panda-line and panda-circle). The
 # damping suite runs its cells in parallel: its figures are statuses, loads and torques, not times.
 results: build
 	$(RRBENCH) suite paper --rerun --out results/paper.json > results/paper-table.md
 	$(RRBENCH) suite baselines --rerun --out results/baselines.json > /dev/null
 	$(RRBENCH) suite damping --rerun -j $(JOBS) --out results/damping.json > /dev/null
+	$(RRBENCH) suite spatial --rerun --out results/spatial.json > /dev/null
 	rm -rf results/report
-	$(RRBENCH) report results/paper.json results/baselines.json results/damping.json --out results/report
+	$(RRBENCH) report results/paper.json results/baselines.json results/spatial.json results/damping.json \
+	  --out results/report
 	$(RRBENCH) paper-note --out results/paper-3r.md
 	bash scripts/readme-table.sh results/paper-table.md README.md
-	bash scripts/readme-gaps.sh $(RRBENCH) results/baselines.json README.md
+	bash scripts/readme-section.sh $(RRBENCH) results/baselines.json README.md "Gap to the optimum" gaps
+	bash scripts/readme-section.sh $(RRBENCH) results/spatial.json README.md "The arms" arms "panda-line|panda-circle"
 
 # Time per step against the number of joints: the scaling suite and its report (README, Performance).
 scaling: build
@@ -57,13 +61,11 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) $(SANITIZE_EXCLUDE)
-# Ipopt's per-stage LP over the 10 s problem takes over ten minutes instrumented, and over the Panda
-# line and Hollerbach and Suh's long line 24 s and more even in Release (the longest tests); the
-# install test builds an uninstrumented project against the instrumented libraries (ASan must come
-# first). The Release run of `make test` covers all of them. The KDL comparison is left out too: Debian's KDL library
-# is built without the sanitizer, and Eigen vectors it allocates are freed by instrumented code with a
+# Left out: the install test, which builds an uninstrumented project against the instrumented
+# libraries (ASan must come first; the Release run of `make test` covers it), and the KDL
+# comparison: Debian's KDL library is built without the sanitizer, and Eigen vectors it allocates are freed by instrumented code with a
 # different aligned-allocation scheme (a false heap-buffer-overflow in Eigen's handmade_aligned_free).
-SANITIZE_EXCLUDE ?= -E "ipopt_inf_local_on_(long_3r_circles|panda_line|hs_long_line)|install\.|SpatialVsKdl"
+SANITIZE_EXCLUDE ?= -E "install\.|SpatialVsKdl"
 
 # Bounded libFuzzer runs from the seed corpora (FUZZ_SECONDS in all, default 60: half to the loaders,
 # fuzz_problem, a quarter to the gnuplot strings, fuzz_gnuplot, a quarter to the URDF reader,

@@ -243,7 +243,7 @@ ResultsDocument results_for_report(const std::vector<std::string>& files) {
 }  // namespace
 
 int rrb::rrbench_main(int argc, char** argv) {
-  CLI::App app{"rrbench: redundancy resolution of redundant planar arms under load-distribution goals"};
+  CLI::App app{"rrbench: redundancy resolution of redundant arms under load-distribution goals"};
   app.require_subcommand(1);
   app.set_version_flag("--version", RRB_VERSION);
 

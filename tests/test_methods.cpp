@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 #include "bench/run/rollout.hpp"
@@ -54,7 +55,11 @@ class EveryMethod : public ::testing::TestWithParam<Case> {};
 
 TEST_P(EveryMethod, TracksAsPromisedWithConsistentTorquesAndFiniteResults) {
   const Case c = GetParam();
-  const Problem p = load_catalogue_problem(c.problem);
+  Problem p = load_catalogue_problem(c.problem);
+  // Ipopt takes milliseconds a stage for the LP that lp-inf-local and nlopt-inf-local solve in
+  // microseconds along the whole path (tests/test_inf_local.cpp compares the three): its promises
+  // are checked over the first quarter second, which keeps the suite's run short.
+  if (c.method == "ipopt-inf-local") p.duration = std::min(p.duration, 0.25);
   MadeMethod m = method_registry().make(c.method, {});
   Checked checked(*m.method);
   checked.reset(p);

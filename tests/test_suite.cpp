@@ -168,7 +168,7 @@ TEST_F(SuiteTest, CellsAreTheProductAndKeysFollowContent) {
 }
 
 TEST_F(SuiteTest, ShippedSuitesLoad) {
-  for (const char* name : {"paper", "baselines", "sweeps", "scaling", "damping"}) {
+  for (const char* name : {"paper", "baselines", "spatial", "sweeps", "scaling", "damping"}) {
     const Suite s = load_suite(name);
     EXPECT_GT(s.cells.size(), 0u) << name;
   }
@@ -177,9 +177,21 @@ TEST_F(SuiteTest, ShippedSuitesLoad) {
   for (const auto& m : method_registry().list())
     for (const auto& o : m.options) damped += o.name == "damping";
   EXPECT_EQ(load_suite("damping").cells.size(), damped * 6 * 4);
-  // Every registered method is in the baselines, on every catalogue problem.
-  const Suite b = load_suite("baselines");
-  EXPECT_EQ(b.cells.size(), method_registry().list().size() * catalogue_names().size());
+  // Every registered method is in the baselines (the planar problems) or the spatial suite (the
+  // arms, with series), on every catalogue problem, and each problem is in one of them.
+  const Suite b = load_suite("baselines"), sp = load_suite("spatial");
+  EXPECT_EQ(b.cells.size() + sp.cells.size(), method_registry().list().size() * catalogue_names().size());
+  std::set<std::string> planar, arms;
+  for (const auto& pb : b.problems) {
+    planar.insert(pb.name);
+    EXPECT_TRUE(pb.robot.planar()) << pb.name;
+  }
+  for (const auto& pb : sp.problems) {
+    arms.insert(pb.name);
+    EXPECT_TRUE(pb.robot.spatial()) << pb.name;
+  }
+  for (const auto& name : catalogue_names()) EXPECT_EQ(planar.count(name) + arms.count(name), 1u) << name;
+  for (const auto& c : sp.cells) EXPECT_TRUE(c.series);
 }
 
 TEST_F(SuiteTest, CrashAndOverrunBecomeStatusesAndTheSuiteGoesOn) {
