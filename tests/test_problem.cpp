@@ -7,8 +7,10 @@
 #include <fstream>
 #include <numbers>
 
+#include "bench/run/runner.hpp"
 #include "problems/io/json_input.hpp"
 #include "problems/io/problem_file.hpp"
+#include "problems/io/text.hpp"
 
 namespace rrb {
 namespace {
@@ -284,6 +286,36 @@ TEST(Problem, UnreadableAndTruncatedFiles) {
   EXPECT_THROW(read_problem_file((dir / "missing.json").string()), InputError);
   EXPECT_THROW(load_catalogue_problem("no-such-problem"), InputError);
   std::filesystem::remove_all(dir);
+}
+
+// docs/adding-a-problem.md's example: a six-joint arm of its own URDF, read by writing only its
+// files. The loader's message gives the start point the file uses, hs-pinv tracks it within the
+// joint ranges, and lp-inf-local spins the free joints out of them (what the page says).
+TEST(Problem, ExampleSixJointArmFromItsFilesAlone) {
+  const std::string file = std::string(RRB_SOURCE_DIR) + "/examples/six-joint-arm/line.json";
+  const Problem p = read_problem_file(file);
+  ASSERT_TRUE(p.robot.spatial());
+  EXPECT_EQ(p.robot.dof(), 6);
+  EXPECT_EQ(p.task_dim(), 3);
+  nlohmann::json moved = p.content;
+  moved["robot"]["file"] = std::string(RRB_SOURCE_DIR) + "/examples/six-joint-arm/arm.urdf";
+  moved["path"]["start"] = {0, 0, 0};
+  try {
+    parse_problem(moved, "line.json");
+    ADD_FAILURE() << "a start off the path was accepted";
+  } catch (const InputError& e) {
+    const PointVector x0 = p.path->eval(0.0).x;
+    const std::string found = "found f(q0) = (" + format_number(x0[0], 10) + ", " + format_number(x0[1], 10) + ", " +
+                              format_number(x0[2], 10) + ")";
+    EXPECT_NE(std::string(e.what()).find(found), std::string::npos) << e.what();
+  }
+  const RunRecord pinv = execute_run(p, MethodSpec{"hs-pinv", "hs-pinv", {}}, {});
+  EXPECT_EQ(pinv.status, Status::ok) << pinv.message;
+  EXPECT_EQ(pinv.summary.joint_limit_nodes, 0);
+  EXPECT_LT(pinv.summary.path_error_max, 1e-9);
+  const RunRecord lp = execute_run(p, MethodSpec{"lp-inf-local", "lp-inf-local", {}}, {});
+  EXPECT_GT(lp.summary.joint_limit_excursion_max, 1.0);
+  EXPECT_GT(lp.summary.path_error_max, 1e-3);
 }
 
 }  // namespace
