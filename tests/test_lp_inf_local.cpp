@@ -21,6 +21,7 @@
 #include "bench/run/rollout.hpp"
 #include "problems/io/generate.hpp"
 #include "problems/io/problem_file.hpp"
+#include "lp_certificate.hpp"
 #include "random_states.hpp"
 #include "solvers/backends/small_lp.hpp"
 #include "solvers/method.hpp"
@@ -79,6 +80,8 @@ int posix_memalign(void** p, std::size_t alignment, std::size_t size) noexcept {
 namespace rrb {
 namespace {
 
+using rrb::testing::Certificate;
+using rrb::testing::duality_certificate;
 using rrb::testing::peak;
 using rrb::testing::RandomStates;
 using rrb::testing::sigma_ratio;
@@ -208,46 +211,6 @@ TEST(LpInfLocal, SameOptimumAsVertexEnumeration) {
   }
 }
 
-// An optimality certificate for any n, by LP duality: at the returned point take the n - 1 torque
-// rows that are active (the generic case; a state with more is reported and skipped), solve
-// c + [J 0]^T nu + G_active^T mu = 0 for the multipliers (full-pivot LU, here), and check mu >= 0.
-// Then -b^T nu - g_active^T mu is the dual objective of a dual feasible point, a lower bound on the
-// optimum (weak duality): equal to the peak reached, it proves that peak optimal.
-struct Certificate {
-  bool generic = false;  // exactly n - 1 active rows
-  double min_mu = 0, dual = 0;
-};
-Certificate duality_certificate(const Problem& p, const StageData& s, const VectorXd& qdd) {
-  const int n = p.robot.dof();
-  const double t = peak(p.robot, s.M * qdd + s.h);
-  MatrixXd K = MatrixXd::Zero(n + 1, n + 1);  // columns: the gradients of J's rows and the active rows
-  VectorXd gk(n - 1);
-  K.block(0, 0, n, 2) = s.J.transpose();
-  int active = 0;
-  for (int k = 0; k < 2 * n; ++k) {
-    const int i = k % n;
-    const double sign = k < n ? 1.0 : -1.0;
-    const double limit = k < n ? p.robot.planar()->tau_max[i] : std::abs(p.robot.planar()->tau_min[i]);
-    const double value = sign * (s.M.row(i).dot(qdd) + s.h[i]) / limit;  // tau'_i on that side
-    if (std::abs(value - t) > 1e-9 * std::max(1.0, t)) continue;
-    if (++active > n - 1) return {};
-    K.block(0, 1 + active, n, 1) = sign * s.M.row(i).transpose() / limit;
-    K(n, 1 + active) = -1.0;
-    gk[active - 1] = -sign * s.h[i] / limit;
-  }
-  if (active != n - 1) return {};
-  VectorXd c = VectorXd::Zero(n + 1);
-  c[n] = 1.0;
-  const Eigen::FullPivLU<MatrixXd> lu(K);
-  if (!lu.isInvertible()) return {};
-  const VectorXd y = lu.solve(-c);  // (nu, mu)
-  Certificate cert;
-  cert.generic = true;
-  cert.min_mu = y.tail(n - 1).minCoeff();
-  cert.dual = -s.b.dot(y.head(2)) - gk.dot(y.tail(n - 1));
-  return cert;
-}
-
 // A long chain (the scaling suite runs up to n = 32): chain-8-gravity's path and gravity, n equal
 // links of 0.1 m, limits falling from base to tip.
 Problem long_chain(int n) {
@@ -359,11 +322,13 @@ TEST(LpInfLocal, WarmStartHoldsAlongARolloutAndChangesNothing) {
     EXPECT_EQ(rw.counters["cold_starts"].get<long>(), solves - held) << name;
     EXPECT_EQ(rc.counters["warm_starts"].get<long>(), 0) << name;
     EXPECT_EQ(rc.counters["cold_starts"].get<long>(), rc.counters["solves"].get<long>()) << name;
-    // Most warm stages need no pivot at all; a cold one needs at least n - 2 (the fixed coordinates).
+    // Most warm stages need no pivot at all, and a cold one, from the dual vertex of the largest
+    // lower bound, none either but for rounding and ties (the warm start saves M's Cholesky and the
+    // enumeration of the n dual vertices: time, not pivots).
     const long warm_iterations = rw.counters["iterations"].get<long>();
     const long cold_iterations = rc.counters["iterations"].get<long>();
-    EXPECT_LT(20 * warm_iterations, cold_iterations) << name;
-    EXPECT_GE(cold_iterations, (p.robot.dof() - 2) * solves) << name;
+    EXPECT_LE(10 * cold_iterations, solves) << name;
+    EXPECT_EQ(rc.counters["feasible_starts"].get<long>(), 0) << name;
     const double warm_pivots = static_cast<double>(warm_iterations) / static_cast<double>(solves);
     const double cold_pivots = static_cast<double>(cold_iterations) / static_cast<double>(solves);
     std::cout << name << ": warm basis held at " << held << " of " << solves << " stages, " << warm_pivots
@@ -434,8 +399,11 @@ TEST(LpInfLocal, DegenerateVertexWithEveryJointAtThePeak) {
       const Degenerate d = all_joints_at_the_peak(p, states.next(), states.rng());
       if (sigma_ratio(d.s.J) < 1e-2) continue;
       const std::string what = std::string(name) + " trial " + std::to_string(trial);
-      for (const char* warm : {"true", "false"}) {
-        MadeMethod m = make("lp-inf-local", p, {{"warm_start", warm}});
+      for (const char* warm : {"true", "false", "feasible"}) {
+        // "feasible": warm, from the feasible cold start, which meets every joint tied at the peak.
+        const bool feasible = warm[0] == 'f';
+        MadeMethod m = make("lp-inf-local", p,
+                            {{"warm_start", feasible ? "true" : warm}, {"dual_vertex_start", feasible ? "false" : "true"}});
         const Evaluated first = evaluate(*m.method, d.s);  // cold
         const Evaluated again = evaluate(*m.method, d.s);  // warm from that answer, when on
         for (const Evaluated* e : {&first, &again}) {
@@ -446,7 +414,7 @@ TEST(LpInfLocal, DegenerateVertexWithEveryJointAtThePeak) {
           worst_qdd = std::max(worst_qdd, (e->qdd - d.qdd).norm() / (1 + d.qdd.norm()));
         }
         degenerate_pivots += counter(*m.method, "degenerate_pivots");
-        if (std::string(warm) == "true") {
+        if (std::string(warm) != "false") {
           EXPECT_EQ(counter(*m.method, "warm_starts"), 1) << what;
         }
       }
@@ -555,7 +523,8 @@ TEST(LpInfLocal, IterationCapIsNotConverged) {
   const Problem p = load_catalogue_problem("chain-8-gravity");
   RandomStates states(p, 3);
   const StageData& s = states.next();
-  MadeMethod m = make("lp-inf-local", p, {{"max_iterations", "1"}});  // a cold start needs n - 2 = 6
+  // The feasible cold start needs n - 2 = 6 pivots at least (the dual vertex is usually optimal).
+  MadeMethod m = make("lp-inf-local", p, {{"max_iterations", "1"}, {"dual_vertex_start", "false"}});
   Evaluated e;
   EXPECT_NO_THROW(e = evaluate(*m.method, s));
   EXPECT_EQ(e.result.status, Status::not_converged) << e.result.message;
@@ -571,6 +540,7 @@ TEST(LpInfLocal, OptionsAreValidated) {
                                                        {{"min_rcond", "1"}},
                                                        {{"warm_start", "maybe"}},
                                                        {{"dual_simplex", "maybe"}},
+                                                       {{"dual_vertex_start", "maybe"}},
                                                        {{"refactor_every", "0"}},
                                                        {{"refactor_every", "65"}},
                                                        {{"no_such", "1"}}})
@@ -581,6 +551,7 @@ TEST(LpInfLocal, OptionsAreValidated) {
   EXPECT_EQ(m.options["warm_start"].get<bool>(), true);
   EXPECT_EQ(m.options["min_rcond"].get<double>(), 1e-3);
   EXPECT_EQ(m.options["dual_simplex"].get<bool>(), true);
+  EXPECT_EQ(m.options["dual_vertex_start"].get<bool>(), true);
   EXPECT_EQ(m.options["refactor_every"].get<int>(), 32);
 }
 
@@ -798,8 +769,9 @@ TEST(LpInfLocal, FewPivotsASolveAlongARolloutAtN7) {
   // active set changes along it, unlike along hs-pinv's; the run diverges later, as on
   // chain-8-gravity), solved warm: the goal is at most 0.3 pivots a solve (the peers need
   // about 0.2; restarting cold from an infeasible warm basis took 0.68). Each node where the optimal
-  // active set changed (from cold solves, independently of the warm path) needs at least one pivot,
-  // so that count bounds the pivots from below.
+  // active set changed (from cold solves, independently of the warm path) needs at least one pivot
+  // or a cold start (which lands on the optimal vertex directly), so that count bounds the pivots
+  // and cold starts from below.
   const Problem p = generate_chain(7);
   MadeMethod hs = make("lp-inf-local", p);
   RolloutOptions o;
@@ -812,14 +784,17 @@ TEST(LpInfLocal, FewPivotsASolveAlongARolloutAtN7) {
   MadeMethod warm = make("lp-inf-local", p), cold = make("lp-inf-local", p, {{"warm_start", "false"}});
   const int first = 0;
   std::vector<int> previous;
-  long changes = 0, first_pivots = 0;
+  long changes = 0, first_pivots = 0, first_colds = 0;
   for (int k = first; k < first + 200; ++k) {
     const double t = r.series.t[static_cast<std::size_t>(k)];
     evaluate_stage(p, t, p.path->piece_at(t), r.series.q.col(k), r.series.qd.col(k), ws, s);
     const Evaluated ew = evaluate(*warm.method, s), ec = evaluate(*cold.method, s);
     const std::string what = "node " + std::to_string(k);
     EXPECT_LT(rel(checked_peak(p, s, ew, what), checked_peak(p, s, ec, what)), 1e-12) << what;
-    if (k == first) first_pivots = counter(*warm.method, "iterations");
+    if (k == first) {
+      first_pivots = counter(*warm.method, "iterations");
+      first_colds = counter(*warm.method, "cold_starts");
+    }
     const std::vector<int> active = active_rows(p, s, ec.qdd);
     if (k > first && active.size() == 6 && previous.size() == 6 && active != previous) ++changes;
     previous = active;
@@ -827,7 +802,7 @@ TEST(LpInfLocal, FewPivotsASolveAlongARolloutAtN7) {
   const long pivots = counter(*warm.method, "iterations") - first_pivots;
   const double per_solve = static_cast<double>(pivots) / 199.0;
   EXPECT_EQ(counter(*warm.method, "solves"), 200);
-  EXPECT_GE(pivots, changes);
+  EXPECT_GE(pivots + counter(*warm.method, "cold_starts") - first_colds, changes);
   EXPECT_LE(per_solve, 0.3);
   std::cout << "n = 7 rollout: " << per_solve << " pivots a warm solve (" << pivots << " in 199), " << changes
             << " changes of the optimal active set, " << counter(*warm.method, "cold_starts") << " cold starts, "
@@ -838,11 +813,13 @@ TEST(LpInfLocal, EvaluateDoesNotAllocate) {
 #if !RRB_COUNT_MALLOC
   GTEST_SKIP() << "allocation counting needs glibc without a sanitizer";
 #else
-  for (const char* name : kProblems) {
-    const Problem p = load_catalogue_problem(name);
+  std::vector<std::pair<std::string, Problem>> problems;
+  for (const char* name : kProblems) problems.emplace_back(name, load_catalogue_problem(name));
+  for (int n : {32, 64}) problems.emplace_back("chain-" + std::to_string(n), generate_chain(n));  // blocked LLT, LU
+  for (const auto& [name, p] : problems) {
     const int n = p.robot.dof();
     for (const char* warm : {"true", "false"}) {
-      MadeMethod m = make("lp-inf-local", p, {{"warm_start", warm}});
+      MadeMethod m = make("lp-inf-local", p, {{"warm_start", warm}, {"max_iterations", "1000"}});
       // States along a short path-like sequence and unrelated ones (cold fallbacks), made first.
       std::vector<StageData> seq;
       RandomStates states(p, 31);

@@ -5,13 +5,25 @@
 //                     (M_i q_ddot + h_i) / tau_max_i <= t,   -(M_i q_ddot + h_i) / |tau_min_i| <= t.
 // n + 1 unknowns, 2 equalities, 2n inequalities; an optimal vertex has n - 1 torque rows active.
 //
-// Cold start: q_ddot0 = J^+ b and t0 = its peak |tau'| is feasible, and it is a vertex of the
-// simplex's working set {J rows; the row that attains the peak; q_ddot_j fixed for the n - 2
-// joints outside the best-conditioned pair of columns of J (the 2 x 2 minor of largest |det|)}.
-// The simplex drops the fixed coordinates as it goes, so it ends on a vertex of torque rows, in
-// about n pivots from a random state, each an O(n^2) update of the basis factorisation
-// (small_lp.hpp). Ties (several torque rows at the peak, both rows of a joint at t = 0) make
-// degenerate pivots; after the first one the simplex follows Bland's rule, which cannot cycle.
+// Cold start, for a task of m = 2 rows (the planar chains): straight onto the optimal vertex, from
+// the dual. An optimal vertex has the torque rows of every joint but one, j, active; for each j
+// there is one dual feasible basis of that shape (with t >= 0), and its t is a lower bound on the
+// optimum, attained by the optimal j (weak duality). The multipliers mu of such a basis satisfy
+// J^T nu + M u = 0 with u_i = mu_i s_i / L_i (s_i the active side of joint i, L_i its limit on that
+// side) and u_j = 0, so u = Y v with Y = M^-1 J^T (n x 2, one Cholesky solve) and v perpendicular
+// to row j of Y; mu >= 0 fixes s_i = sign(u_i), sum mu = 1 the scale, and the dual objective is
+//   t_j = |v . (b + Y^T h)| / sum_i |u_i| L_i      (the sign of v chosen to make it positive).
+// All n of them cost O(n^2); the basis of the largest is optimal but for rounding and ties, and the
+// simplex confirms it with one factorisation and no pivot (the dual simplex continues from it if a
+// row outside turns out violated). Measured against the feasible start below: docs/performance-lp.md.
+// For other m, or when that basis is refused (singular or, by rounding, not dual feasible): the
+// feasible start. q_ddot0 = J^+ b and t0 = its peak |tau'| is feasible, and it is a vertex of the
+// simplex's working set {J rows; the row that attains the peak; q_ddot_j fixed for the n - m
+// joints outside a well-conditioned m x m minor of J}. The simplex drops the fixed coordinates as it
+// goes, in about 2n pivots from a random state at n = 32 and 64, each an O(n^2) update of the basis
+// factorisation (small_lp.hpp). Ties (several torque rows at the peak, both rows of a joint at
+// t = 0) make degenerate pivots; after the first one the simplex follows Bland's rule, which cannot
+// cycle.
 // Warm start: the optimal set of active torque rows of the previous solve. Along a path it is
 // almost always still optimal (one factorisation, one feasibility check, one multiplier solve, no
 // pivot), or a pivot away. When the new stage makes it primal infeasible (a row outside it became
@@ -30,10 +42,13 @@
 // cold), warm_starts (stages where the warm basis held: it was nonsingular, and feasible or dual
 // feasible, and the simplex from it reached the optimum), cold_starts (the rest, the first stage
 // included), degenerate_pivots (pivots of zero length), dual_continuations (warm starts continued by
-// the dual simplex from a primal infeasible basis), dual_pivots (their pivots).
+// the dual simplex from a primal infeasible basis), dual_pivots (their pivots, and those from a
+// cold start's dual vertex), feasible_starts (cold starts by the feasible start: m != 2, or the dual
+// vertex refused).
 #include <cmath>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 
 #include "solvers/backends/small_lp.hpp"
@@ -54,6 +69,9 @@ struct LpInfLocalOptions {
   // Pivots per LP solve: a cold start takes about n (see the top), a warm one usually none.
   int max_iterations = 100;
   bool warm_start = true;  // start from the previous solve's optimal basis
+  // Cold starts (m = 2) at the dual vertex of the largest lower bound (see the top), instead of the
+  // feasible start (which m != 2 and a refused dual vertex use anyway): off to compare the two.
+  bool dual_vertex_start = true;
   // A warm basis that the new stage makes primal infeasible (a row outside it became violated) but
   // whose multipliers are still >= 0 is continued by the dual simplex instead of a cold restart.
   bool dual_simplex = true;
@@ -74,6 +92,8 @@ struct LpInfLocalOptions {
     b.boolean(
         "warm_start", &LpInfLocalOptions::warm_start,
         "start from the previous solve's optimal set of active torque rows (cold when it is infeasible or singular)");
+    b.boolean("dual_vertex_start", &LpInfLocalOptions::dual_vertex_start,
+              "start cold (m = 2) at the dual vertex of the largest lower bound instead of a feasible point");
     b.boolean("dual_simplex", &LpInfLocalOptions::dual_simplex,
               "continue from a primal infeasible, dual feasible warm basis by the dual simplex (else start cold)");
     b.integer("refactor_every", &LpInfLocalOptions::refactor_every,
@@ -110,7 +130,12 @@ class LpInfLocal final : public LocalMethod {
     free_.resize(m);
     qr_j_ = Eigen::ColPivHouseholderQR<MatrixXd>(m, n);
     have_warm_ = false;
+    llt_m_ = Eigen::LLT<MatrixXd>(n);
+    y_.resize(n, m);
+    up_ = p.robot.tau_max();
+    down_ = -p.robot.tau_min();
     solves_ = iterations_ = warm_starts_ = cold_starts_ = degenerate_ = dual_continuations_ = dual_pivots_ = 0;
+    feasible_starts_ = 0;
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
@@ -135,12 +160,21 @@ class LpInfLocal final : public LocalMethod {
       }
     }
     if (out != SmallLpOutcome::optimal) {
-      cold_start(s);
-      out = lp_.solve(settings_);
-      iterations_ += lp_.iterations();
-      degenerate_ += lp_.degenerate_steps();
-      dual_pivots_ += lp_.dual_iterations();
       ++cold_starts_;
+      if (options_.dual_vertex_start && s.m == 2 && dual_vertex_start(s)) {
+        out = lp_.solve(settings_);
+        iterations_ += lp_.iterations();
+        degenerate_ += lp_.degenerate_steps();
+        dual_pivots_ += lp_.dual_iterations();
+      }
+      if (out != SmallLpOutcome::optimal) {
+        ++feasible_starts_;
+        feasible_start(s);
+        out = lp_.solve(settings_);
+        iterations_ += lp_.iterations();
+        degenerate_ += lp_.degenerate_steps();
+        dual_pivots_ += lp_.dual_iterations();
+      }
     }
     have_warm_ = false;
     if (out == SmallLpOutcome::iteration_limit)
@@ -163,12 +197,51 @@ class LpInfLocal final : public LocalMethod {
     return {
         {"solves", solves_},           {"iterations", iterations_},        {"warm_starts", warm_starts_},
         {"cold_starts", cold_starts_}, {"degenerate_pivots", degenerate_}, {"dual_continuations", dual_continuations_},
-        {"dual_pivots", dual_pivots_}};
+        {"dual_pivots", dual_pivots_}, {"feasible_starts", feasible_starts_}};
   }
 
  private:
-  // The cold working set (see the top), after lq_.factorise(s.J).
-  void cold_start(const StageData& s) {
+  // The dual vertex of the largest t_j (see the top) into lp_.basis, for m = 2; false when M is not
+  // positive definite or no t_j is finite.
+  bool dual_vertex_start(const StageData& s) {
+    const int n = n_;
+    llt_m_.compute(s.M);
+    if (llt_m_.info() != Eigen::Success) return false;
+    y_ = s.J.transpose();
+    llt_m_.solveInPlace(y_);  // Y = M^-1 J^T
+    const double g0 = s.b[0] + y_.col(0).dot(s.h), g1 = s.b[1] + y_.col(1).dot(s.h);  // b + Y^T h
+    const VectorXd &up = up_, &down = down_;
+    int best_j = -1;
+    double best_t = -1.0, best_sign = 1.0;
+    for (int j = 0; j < n; ++j) {
+      const double v0 = y_(j, 1), v1 = -y_(j, 0);  // v perpendicular to row j of Y
+      const double num = v0 * g0 + v1 * g1;
+      const double sign = num >= 0.0 ? 1.0 : -1.0;
+      double den = 0.0;
+      for (int i = 0; i < n; ++i) {
+        if (i == j) continue;
+        const double u = sign * (y_(i, 0) * v0 + y_(i, 1) * v1);
+        den += u > 0.0 ? u * up[i] : -u * down[i];
+      }
+      const double t = std::abs(num) / den;
+      if (std::isfinite(t) && t > best_t) {
+        best_t = t;
+        best_j = j;
+        best_sign = sign;
+      }
+    }
+    if (best_j < 0) return false;
+    const double v0 = y_(best_j, 1), v1 = -y_(best_j, 0);
+    for (int i = 0, r = 0; i < n; ++i) {
+      if (i == best_j) continue;
+      const double u = best_sign * (y_(i, 0) * v0 + y_(i, 1) * v1);
+      lp_.basis[r++] = u > 0.0 ? i : n + i;  // the upper row of joint i, or its lower one
+    }
+    return true;
+  }
+
+  // The feasible working set (see the top), after lq_.factorise(s.J).
+  void feasible_start(const StageData& s) {
     const int n = n_;
     lq_.min_norm_solve(s.b, qdd0_);
     // The row attaining the peak at (q_ddot0, t): the smallest index among ties.
@@ -217,9 +290,12 @@ class LpInfLocal final : public LocalMethod {
   Eigen::VectorXi warm_basis_;
   Eigen::VectorXi free_;                       // m coordinates of q_ddot left free in the cold start
   Eigen::ColPivHouseholderQR<MatrixXd> qr_j_;  // of J (m x n), to choose them for m > 2
+  Eigen::LLT<MatrixXd> llt_m_;                 // of M, for the dual vertex start
+  MatrixXd y_;                                 // M^-1 J^T
+  VectorXd up_, down_;                         // tau_max, |tau_min|
   bool have_warm_ = false;
   long solves_ = 0, iterations_ = 0, warm_starts_ = 0, cold_starts_ = 0, degenerate_ = 0;
-  long dual_continuations_ = 0, dual_pivots_ = 0;
+  long dual_continuations_ = 0, dual_pivots_ = 0, feasible_starts_ = 0;
 };
 
 }  // namespace
