@@ -66,7 +66,8 @@ struct LpInfLocalOptions {
   // times the size of its terms. Measured at the optimum of random states: multipliers within
   // 1e-10 of zero occur at n = 32 (rounding); for n <= 16 all were positive.
   double tol = 1e-10;
-  // Pivots per LP solve: a cold start takes about n (see the top), a warm one usually none.
+  // Pivots per LP solve: a cold start from the dual vertex usually none, from the feasible start
+  // about 2n at n = 32 and 64 (see the top), a warm one usually none.
   int max_iterations = 100;
   bool warm_start = true;  // start from the previous solve's optimal basis
   // Cold starts (m = 2) at the dual vertex of the largest lower bound (see the top), instead of the
@@ -288,7 +289,7 @@ class LpInfLocal final : public LocalMethod {
   VectorXd qdd0_;
   SmallLp lp_;
   Eigen::VectorXi warm_basis_;
-  Eigen::VectorXi free_;                       // m coordinates of q_ddot left free in the cold start
+  Eigen::VectorXi free_;                       // m coordinates of q_ddot left free in the feasible start
   Eigen::ColPivHouseholderQR<MatrixXd> qr_j_;  // of J (m x n), to choose them for m > 2
   Eigen::LLT<MatrixXd> llt_m_;                 // of M, for the dual vertex start
   MatrixXd y_;                                 // M^-1 J^T
