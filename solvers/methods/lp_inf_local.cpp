@@ -28,8 +28,10 @@
 // almost always still optimal (one factorisation, one feasibility check, one multiplier solve, no
 // pivot), or a pivot away. When the new stage makes it primal infeasible (a row outside it became
 // violated) its multipliers, which depend on J and M alone, have usually stayed >= 0, and the dual
-// simplex continues from it (small_lp.hpp), a pivot or two instead of the ~n of a cold restart.
-// When it is singular, or neither primal nor dual feasible, the solve starts cold. How many pivots
+// simplex continues from it (small_lp.hpp), usually a pivot or two. (From a basis far from the
+// optimal one that can take more pivots than a cold start from the dual vertex, which takes none:
+// docs/performance-lp.md.) When it is singular, or neither primal nor dual feasible, the solve
+// starts cold. How many pivots
 // and how often the warm basis holds, measured: docs/performance-lp.md.
 //
 // The warm basis is a cache of the last solve, not a mode: it changes the work, not the answer,
