@@ -23,6 +23,24 @@ bool project_to_point(const PlanarChain& c, const Vector2d& x_des, VectorXd& q, 
   return (x_des - x).norm() < 1e-10;
 }
 
+bool project_to_point(const Robot& r, const PointVector& x_des, VectorXd& q, RobotWorkspace& ws) {
+  if (const PlanarChain* c = r.planar()) return project_to_point(*c, x_des, q, *ws.planar);
+  PointVector x;
+  MatrixXd J;
+  for (int it = 0; it < 20; ++it) {
+    tip_point(r, q, ws, x, nullptr, &J);
+    const VectorXd e = x_des - x;
+    if (e.norm() < 1e-14 * (1.0 + x_des.norm())) return true;
+    const MatrixXd JJt = J * J.transpose();
+    const Eigen::FullPivLU<MatrixXd> lu(JJt);
+    if (!lu.isInvertible()) return false;
+    q += J.transpose() * lu.solve(e);
+    if (!q.allFinite()) return false;
+  }
+  tip_point(r, q, ws, x);
+  return (x_des - x).norm() < 1e-10;
+}
+
 bool complete_last_two(const PlanarChain& c, const Ref<const VectorXd>& first, const Vector2d& x, double elbow,
                        VectorXd& q) {
   const int n = c.dof(), d = n - 2;

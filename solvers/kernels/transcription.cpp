@@ -3,10 +3,9 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 
-#include "problems/model/planar_chain_derivatives.hpp"
+#include "solvers/kernels/transcription_model.hpp"
 
 namespace rrb {
 namespace {
@@ -39,18 +38,6 @@ std::vector<double> make_grid(const Problem& p, int intervals, std::vector<int>&
 
 }  // namespace
 
-// The buffers of the differentiated recursions, sized once per transcription.
-struct Transcription::AdBuffers {
-  explicit AdBuffers(int n)
-      : ne(n), ne2(n), jt(n), jt2(n), H(3 * n, 3 * n), Hq(n, n), D0(n, n), D1(n, n), w(n), mu(n) {}
-  NeBuffers<Dual> ne;
-  NeBuffers<HDual> ne2;
-  JtBuffers<Dual> jt;
-  JtBuffers<HDual> jt2;
-  MatrixXd H, Hq, D0, D1;
-  VectorXd w, mu;
-};
-
 std::vector<int> Transcription::union_of(std::initializer_list<const Stencil*> stencils, int extra) {
   std::vector<int> u;
   if (extra >= 1) u.push_back(extra);
@@ -66,16 +53,21 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
     : p_(&problem),
       objective_(objective),
       n_(problem.robot.dof()),
-      ws_(*problem.robot.planar()),
+      m_(problem.task_dim()),
+      model_(std::make_shared<TranscriptionModel>(problem)),
       qd_(problem.robot.dof()),
       qdd_(problem.robot.dof()),
       tau_(problem.robot.dof()),
       dq_(problem.robot.dof(), problem.robot.dof()),
       dqd_(problem.robot.dof(), problem.robot.dof()),
       dqdd_(problem.robot.dof(), problem.robot.dof()),
-      J_(2, problem.robot.dof()),
-      ad_(std::make_shared<AdBuffers>(problem.robot.dof())) {
+      J_(problem.task_dim(), problem.robot.dof()),
+      tip_(problem.task_dim()),
+      jt_(problem.robot.dof()),
+      djt_(problem.robot.dof(), problem.robot.dof()) {
   if (intervals < 0) throw std::invalid_argument("the number of intervals must be >= 0");
+  if (exact_hessian && !model_->planar())
+    throw std::invalid_argument("the exact Hessian is implemented for planar chains only (use L-BFGS)");
   std::vector<int> seg;  // first node of every segment, then the last node
   t_ = make_grid(problem, intervals, seg);
   const int N = static_cast<int>(t_.size()) - 1;
@@ -137,7 +129,7 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
   nvar_ = N * n_;
   for (Continuity& c : cont_) {
     c.lambda = nvar_;
-    nvar_ += 2;
+    nvar_ += m_;
     c.cols = union_of({&c.left, &c.right}, c.node);
     for (int m : c.cols) {
       double w = 0.0;
@@ -170,9 +162,9 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
   // Rows and the Jacobian's structure, block by block, each block row-major.
   int row = 0;
   for (int k = 1; k <= N; ++k) {
-    for (int r = 0; r < 2; ++r)
+    for (int r = 0; r < m_; ++r)
       for (int j = 0; j < n_; ++j) structure_.push_back({row + r, var(k) + j});
-    row += 2;
+    row += m_;
   }
   for (Continuity& c : cont_) {
     c.row = row;
@@ -180,8 +172,7 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
     for (int i = 0; i < n_; ++i) {
       for (int m : c.cols)
         for (int j = 0; j < n_; ++j) structure_.push_back({row + i, var(m) + j});
-      structure_.push_back({row + i, c.lambda});
-      structure_.push_back({row + i, c.lambda + 1});
+      for (int r = 0; r < m_; ++r) structure_.push_back({row + i, c.lambda + r});
     }
     row += n_;
   }
@@ -199,49 +190,6 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
   }
   ncon_ = row;
   if (exact_hessian) build_hessian_structure();
-}
-
-void Transcription::build_hessian_structure() {
-  std::map<std::pair<int, int>, int> index;
-  auto slot = [&](int r, int c) {  // r >= c
-    const auto [it, fresh] = index.try_emplace({r, c}, static_cast<int>(hstructure_.size()));
-    if (fresh) hstructure_.push_back({r, c});
-    return it->second;
-  };
-  // An n x n block between the variables of nodes a (rows) and b (columns): slots where lower.
-  auto block = [&](int a, int b, std::vector<int>& out) {
-    for (int i = 0; i < n_; ++i)
-      for (int j = 0; j < n_; ++j) {
-        const int r = var(a) + i, c = var(b) + j;
-        out.push_back(r >= c ? slot(r, c) : -1);
-      }
-  };
-  const int N = intervals();
-  hess_track_.assign(static_cast<std::size_t>(N + 1), {});
-  for (int k = 1; k <= N; ++k) block(k, k, hess_track_[static_cast<std::size_t>(k)]);
-  for (Continuity& c : cont_) {
-    c.hess_qq.clear();
-    c.hess_lq.clear();
-    block(c.node, c.node, c.hess_qq);
-    for (int r = 0; r < 2; ++r)
-      for (int j = 0; j < n_; ++j) c.hess_lq.push_back(slot(c.lambda + r, var(c.node) + j));
-  }
-  for (TorquePoint& e : points_) {
-    e.hess.clear();
-    const int cols = static_cast<int>(e.cols.size());
-    for (int ma = 0; ma < cols; ++ma)
-      for (int ja = 0; ja < n_; ++ja)
-        for (int mb = 0; mb < cols; ++mb)
-          for (int jb = 0; jb < n_; ++jb) {
-            const int r = var(e.cols[static_cast<std::size_t>(ma)]) + ja;
-            const int c = var(e.cols[static_cast<std::size_t>(mb)]) + jb;
-            e.hess.push_back(r >= c ? slot(r, c) : -1);
-          }
-  }
-  hess_u_.clear();
-  if (objective_ == PathObjective::sum_squares)
-    for (const TorquePoint& e : points_)
-      for (int i = 0; i < n_; ++i) hess_u_.push_back(slot(e.u + i, e.u + i));
 }
 
 double Transcription::limit(int i, double tau) const {
@@ -263,13 +211,13 @@ void Transcription::point_torque(const TorquePoint& e, const MatrixXd& q, Vector
                                  VectorXd& tau) const {
   apply(e.qd, q, qd);
   apply(e.qdd, q, qdd);
-  inverse_dynamics(*p_->robot.planar(), q.col(e.node), qd, qdd, ws_, tau);
+  model_->torque(q.col(e.node), qd, qdd, tau);
 }
 
 void Transcription::point_derivatives(const TorquePoint& e, const MatrixXd& q) const {
   apply(e.qd, q, qd_);
   apply(e.qdd, q, qdd_);
-  inverse_dynamics_derivatives(*p_->robot.planar(), q.col(e.node), qd_, qdd_, dq_, dqd_, dqdd_, ad_->ne);
+  model_->torque_derivatives(q.col(e.node), qd_, qdd_, dq_, dqd_, dqdd_);
 }
 
 double Transcription::objective_value(const VectorXd& x) const {
@@ -298,14 +246,16 @@ void Transcription::objective_gradient(const VectorXd& x, Ref<VectorXd> grad) co
 void Transcription::constraints(const VectorXd& x, Ref<VectorXd> g) const {
   fill_q(x, q_);
   const int N = intervals();
-  for (int k = 1; k <= N; ++k)
-    g.segment(2 * (k - 1), 2) = end_effector(*p_->robot.planar(), q_.col(k), ws_) - p_->path->eval(t_[k]).x;
-  VectorXd& jt = ad_->w;
+  for (int k = 1; k <= N; ++k) {
+    model_->tip(q_.col(k), tip_);
+    g.segment(m_ * (k - 1), m_) = tip_ - p_->path->eval(t_[k]).x;
+  }
+  VectorXd& jt = jt_;
   for (const Continuity& c : cont_) {
     apply(c.left, q_, qd_);
     apply(c.right, q_, qdd_);  // qdd_ as a second velocity buffer
-    jacobian(*p_->robot.planar(), q_.col(c.node), ws_, J_);
-    jt.noalias() = J_.transpose() * x.segment(c.lambda, 2);
+    model_->jacobian(q_.col(c.node), J_);
+    jt.noalias() = J_.transpose() * x.segment(c.lambda, m_);
     g.segment(c.row, n_) = qd_ - qdd_ - jt;
   }
   for (const TorquePoint& e : points_) {
@@ -327,21 +277,19 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
   const int N = intervals();
   Eigen::Index idx = 0;
   for (int k = 1; k <= N; ++k) {
-    jacobian(*p_->robot.planar(), q_.col(k), ws_, J_);
-    for (int r = 0; r < 2; ++r)
+    model_->jacobian(q_.col(k), J_);
+    for (int r = 0; r < m_; ++r)
       for (int j = 0; j < n_; ++j) v[idx++] = J_(r, j);
   }
-  MatrixXd& djt = ad_->D0;
+  MatrixXd& djt = djt_;
   for (const Continuity& c : cont_) {
-    const Vector2d lambda = x.segment(c.lambda, 2);
-    jacobian(*p_->robot.planar(), q_.col(c.node), ws_, J_);
-    jacobian_transpose_derivative(*p_->robot.planar(), q_.col(c.node), lambda, djt, ad_->jt);
+    model_->jacobian(q_.col(c.node), J_);
+    model_->jt_derivative(q_.col(c.node), x.segment(c.lambda, m_), djt);
     idx = c.jac;
     for (int i = 0; i < n_; ++i) {
       for (std::size_t m = 0; m < c.cols.size(); ++m)
         for (int j = 0; j < n_; ++j) v[idx++] = (i == j ? c.c[m] : 0.0) - (c.cols[m] == c.node ? djt(i, j) : 0.0);
-      v[idx++] = -J_(0, i);
-      v[idx++] = -J_(1, i);
+      for (int r = 0; r < m_; ++r) v[idx++] = -J_(r, i);
     }
   }
   const bool peak = objective_ == PathObjective::peak;
@@ -360,96 +308,6 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
   }
 }
 
-void Transcription::hessian_values(const VectorXd& x, double obj_factor, const VectorXd& lambda,
-                                   Ref<VectorXd> v) const {
-  v.setZero();
-  if (hstructure_.empty()) return;
-  fill_q(x, q_);
-  AdBuffers& ad = *ad_;
-  const PlanarChain& ch = *p_->robot.planar();
-  auto add_block = [&](const std::vector<int>& idx, const MatrixXd& B) {
-    for (int i = 0; i < n_; ++i)
-      for (int j = 0; j < n_; ++j)
-        if (const int s = idx[static_cast<std::size_t>(i * n_ + j)]; s >= 0) v[s] += B(i, j);
-  };
-  // Hq = the Hessian in q of lx * tip_x + ly * tip_y + sum_i mu_i (J(q)^T lb)_i at q_node (one
-  // hyper-dual pass per lower entry; the tip is the last of the recursion's positions).
-  auto kinematic_hessian = [&](int node, double lx, double ly, const VectorXd* mu, const Vector2d& lb) {
-    JtBuffers<HDual>& b = ad.jt2;
-    for (int r = 0; r < n_; ++r)
-      for (int p = r; p < n_; ++p) {
-        for (int i = 0; i < n_; ++i) b.q[i] = {q_(i, node), i == p ? 1.0 : 0.0, i == r ? 1.0 : 0.0, 0.0};
-        jacobian_transpose_times(ch, b.q, lb, b.px, b.py, b.out);
-        double h = lx * b.px[n_].ab + ly * b.py[n_].ab;
-        if (mu)
-          for (int i = 0; i < n_; ++i) h += (*mu)[i] * b.out[i].ab;
-        ad.Hq(p, r) = ad.Hq(r, p) = h;
-      }
-  };
-  const int N = intervals();
-  for (int k = 1; k <= N; ++k) {
-    const double lx = lambda[2 * (k - 1)], ly = lambda[2 * (k - 1) + 1];
-    if (lx == 0.0 && ly == 0.0) continue;
-    kinematic_hessian(k, lx, ly, nullptr, Vector2d::Zero());
-    add_block(hess_track_[static_cast<std::size_t>(k)], ad.Hq);
-  }
-  for (const Continuity& c : cont_) {
-    // g = qd^- - qd^+ - J(q_b)^T lambda_b: only the last term is nonlinear.
-    ad.mu = -lambda.segment(c.row, n_);
-    const Vector2d lb = x.segment(c.lambda, 2);
-    kinematic_hessian(c.node, 0.0, 0.0, &ad.mu, lb);
-    add_block(c.hess_qq, ad.Hq);
-    // d^2 / d lambda_r d q_j of mu^T J^T lambda_b = sum_i mu_i d J_{r,i} / d q_j.
-    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(1.0, 0.0), ad.D0, ad.jt);
-    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(0.0, 1.0), ad.D1, ad.jt);
-    for (int j = 0; j < n_; ++j) {
-      v[c.hess_lq[static_cast<std::size_t>(j)]] += ad.mu.dot(ad.D0.col(j));
-      v[c.hess_lq[static_cast<std::size_t>(n_ + j)]] += ad.mu.dot(ad.D1.col(j));
-    }
-  }
-  const bool peak = objective_ == PathObjective::peak;
-  for (const TorquePoint& e : points_) {
-    // The rows' multipliers over the limits: lambda^T g = w^T tau + (terms linear in s or u).
-    bool any = false;
-    for (int i = 0; i < n_; ++i) {
-      ad.w[i] = lambda[e.row + i] / ch.tau_max[i];
-      if (peak) ad.w[i] += lambda[e.row + n_ + i] / -ch.tau_min[i];
-      any = any || ad.w[i] != 0.0;
-    }
-    if (!any) continue;
-    apply(e.qd, q_, qd_);
-    apply(e.qdd, q_, qdd_);
-    weighted_dynamics_hessian(ch, q_.col(e.node), qd_, qdd_, ad.w, ad.H, ad.ne2);
-    // z = C x_cols with z_A = c_A[m] q_m, A in (q, qd, qdd): H_cols(ma ja, mb jb) = sum_AB cA cB H_z.
-    const std::size_t cols = e.cols.size();
-    const std::vector<double>* c[3] = {&e.cq, &e.cqd, &e.cqdd};
-    std::size_t idx = 0;
-    for (std::size_t ma = 0; ma < cols; ++ma)
-      for (int ja = 0; ja < n_; ++ja)
-        for (std::size_t mb = 0; mb < cols; ++mb)
-          for (int jb = 0; jb < n_; ++jb, ++idx) {
-            const int s = e.hess[idx];
-            if (s < 0) continue;
-            double h = 0.0;
-            for (int A = 0; A < 3; ++A) {
-              const double ca = (*c[A])[ma];
-              if (ca == 0.0) continue;
-              for (int B = 0; B < 3; ++B) {
-                const double cb = (*c[B])[mb];
-                if (cb != 0.0) h += ca * cb * ad.H(A * n_ + ja, B * n_ + jb);
-              }
-            }
-            v[s] += h;
-          }
-  }
-  if (!peak) {
-    std::size_t k = 0;
-    for (const TorquePoint& e : points_)
-      for (int i = 0; i < n_; ++i, ++k)
-        v[hess_u_[k]] += obj_factor * 2.0 * std::pow(ch.tau_max[i] / limit(i, x[e.u + i]), 2);
-  }
-}
-
 NlpProblem Transcription::nlp() const {
   NlpProblem p;
   p.n = nvar_;
@@ -457,6 +315,13 @@ NlpProblem Transcription::nlp() const {
   p.x_lo = VectorXd::Constant(nvar_, -kInf);
   p.x_hi = VectorXd::Constant(nvar_, kInf);
   if (s_ >= 0) p.x_lo[s_] = 0.0;
+  // A spatial arm's joint ranges bound every node's positions (a planar chain has none).
+  if (p_->robot.has_position_limits())
+    for (int k = 1; k <= intervals(); ++k)
+      for (int j = 0; j < n_; ++j) {
+        p.x_lo[var(k) + j] = std::max(-kInf, p_->robot.q_min()[j]);
+        p.x_hi[var(k) + j] = std::min(kInf, p_->robot.q_max()[j]);
+      }
   p.g_lo = VectorXd::Zero(ncon_);
   p.g_hi = VectorXd::Zero(ncon_);
   if (objective_ == PathObjective::peak)
@@ -492,9 +357,14 @@ VectorXd Transcription::pack(const MatrixXd& q_nodes) const {
   for (const Continuity& c : cont_) {
     apply(c.left, q_, qd_);
     apply(c.right, q_, qdd_);
-    jacobian(*p_->robot.planar(), q_.col(c.node), ws_, J_);
-    const Eigen::Matrix2d JJt = J_ * J_.transpose();
-    x.segment(c.lambda, 2) = JJt.lu().solve(J_ * (qd_ - qdd_));
+    model_->jacobian(q_.col(c.node), J_);
+    if (m_ == 2) {
+      const Eigen::Matrix2d JJt = J_ * J_.transpose();
+      x.segment(c.lambda, 2) = JJt.lu().solve(J_ * (qd_ - qdd_));
+    } else {
+      const MatrixXd JJt = J_ * J_.transpose();
+      x.segment(c.lambda, m_) = JJt.lu().solve(J_ * (qd_ - qdd_));
+    }
   }
   if (s_ >= 0) x[s_] = peak(x);
   if (objective_ == PathObjective::sum_squares)
@@ -518,8 +388,10 @@ double Transcription::peak(const VectorXd& x) const {
 double Transcription::max_path_error(const VectorXd& x) const {
   fill_q(x, q_);
   double err = 0.0;
-  for (int k = 0; k <= intervals(); ++k)
-    err = std::max(err, (end_effector(*p_->robot.planar(), q_.col(k), ws_) - p_->path->eval(t_[k]).x).norm());
+  for (int k = 0; k <= intervals(); ++k) {
+    model_->tip(q_.col(k), tip_);
+    err = std::max(err, (tip_ - p_->path->eval(t_[k]).x).norm());
+  }
   return err;
 }
 

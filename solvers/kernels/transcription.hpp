@@ -8,8 +8,13 @@
 // difference formula reaches across one. With a single breakpoint at duration / 2 (the paper's path)
 // and N even this is the plain grid t_k = k T / N.
 //
-// Variables x = [q_1 .. q_N (n each), lambda_b (2 per breakpoint), s (peak objective) or u_e (n per
-// torque point, sum-squares objective)]. The start node is not a variable: q_0 = q0.
+// Task. f(q) is the tip point, m = problem.task_dim() coordinates: 2 on a planar chain, 3 on a
+// spatial arm with a position task (the only tasks transcribed; a pose task is refused). The model
+// behind f, J (m x n) and tau is TranscriptionModel (transcription_model.hpp).
+//
+// Variables x = [q_1 .. q_N (n each), lambda_b (m per breakpoint), s (peak objective) or u_e (n per
+// torque point, sum-squares objective)]. The start node is not a variable: q_0 = q0. On a spatial
+// arm the joint ranges are bounds on every q_k.
 //
 // Scheme: velocities and accelerations are linear finite-difference formulas in the node positions,
 // all with O(h^2) truncation error, all inside one segment:
@@ -28,7 +33,7 @@
 //                   (n rows, lambda_b free). That forces the self-motion (null-space) part of the
 //                   velocity to be continuous and leaves its task part to the tracking rows, which
 //                   already make each side equal X_dot_des to O(h^2); demanding the task part equal
-//                   exactly too would over-constrain the grid by two equations per breakpoint.
+//                   exactly too would over-constrain the grid by m equations per breakpoint.
 // Why finite differences in q rather than collocation with velocity states (trapezoidal,
 // Hermite-Simpson): positions are tracked exactly at every node, and with q the only unknowns every
 // derivative is a function of on-path positions, so the task part of q_ddot is a difference of the
@@ -37,21 +42,24 @@
 // integrated second-order state (an index-3 system) can provoke. Central second differences have no
 // zig-zag null mode, and the scheme has no free end parameter that could zero the end torque.
 //
-// Constraints: f(q_k) = X_des(t_k) at k = 1..N (2 rows each); continuity at each breakpoint (n rows);
+// Constraints: f(q_k) = X_des(t_k) at k = 1..N (m rows each); continuity at each breakpoint (n rows);
 // with the peak objective, for every torque point e (one per node, two at a breakpoint) and joint i
 //   tau_{e,i} / tau_max_i - s <= 0   and   tau_{e,i} / |tau_min_i| + s >= 0,
-// tau_e = M(q) qdd_e + h(q, qd_e) by rrb::inverse_dynamics. Objective s (peak), or the sum over
+// tau_e = M(q) qdd_e + h(q, qd_e), with gravity, by rrb::inverse_dynamics (the planar or spatial
+// one, as the rollout). Objective s (peak), or the sum over
 // torque points of |tau'_e|^2 (sum-squares, no s). For sum-squares the torques are lifted into
 // variables u_e = tau_e / tau_max with the n equality rows tau_{e,i} / tau_max_i - u_{e,i} = 0, so
 // that the objective is separable with a diagonal Hessian and the ill-conditioned 1/h^2 coupling sits
 // in the exact constraint Jacobian: with the torques of q in the objective directly, L-BFGS has to
 // learn that coupling and stalls (docs/performance-inf-global.md).
 //
-// Derivatives: exact, by forward-mode differentiation (a one-direction dual number) of a templated
-// copy of the planar Newton-Euler recursion and of J(q)^T lambda (problems/model/
-// planar_chain_derivatives.hpp); the tracking rows use
-// rrb::jacobian. The Jacobian's structure is declared once. The Hessian of the Lagrangian is left to
-// L-BFGS by default; with exact_hessian it is computed by forward-over-forward differentiation
+// Derivatives: exact, by forward-mode differentiation (a one-direction dual number) of the
+// templated Newton-Euler recursion and of J(q)^T lambda: the planar copy (problems/model/
+// planar_chain_derivatives.hpp) or the spatial templates (problems/model/spatial_templates.hpp),
+// through TranscriptionModel; the tracking rows use the model's J. The Jacobian's structure is
+// declared once. The Hessian of the Lagrangian is left to L-BFGS by default; with exact_hessian
+// (planar chains only: the constructor throws on a spatial arm, whose templates would need a
+// hyper-dual scalar with Eigen's traits) it is computed by forward-over-forward differentiation
 // (a two-direction hyper-dual number) of the same recursions, its lower-triangle structure declared
 // once: per torque point the (3n x 3n) Hessian of w^T tau(q, qd, qdd), w the multipliers over the
 // limits, mapped onto the point's nodes through the (linear) stencils; per tracking row and
@@ -64,6 +72,7 @@
 
 #include "problems/problem.hpp"
 #include "solvers/backends/ipopt_adapter.hpp"
+#include "solvers/kernels/transcription_model.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -77,7 +86,7 @@ class Transcription {
  public:
   // intervals: N (>= 1), or 0 for one interval per problem dt. The problem must outlive this.
   // exact_hessian: also declare and evaluate the exact Hessian of the Lagrangian (nlp() then carries
-  // it, so Ipopt uses it instead of L-BFGS).
+  // it, so Ipopt uses it instead of L-BFGS); planar chains only (std::invalid_argument otherwise).
   Transcription(const Problem& problem, int intervals, PathObjective objective, bool exact_hessian = false);
 
   const Problem& problem() const { return *p_; }
@@ -140,10 +149,10 @@ class Transcription {
     Stencil left, right;    // the one-sided velocity formulas
     std::vector<int> cols;  // variable nodes, ascending
     std::vector<double> c;  // per col: d (qd^- - qd^+) / d q_col
-    int lambda = 0;         // first of its two variables
+    int lambda = 0;         // first of its m variables
     int row = 0, jac = 0;
     std::vector<int> hess_qq;  // exact Hessian: n x n node block (-1: upper triangle)
-    std::vector<int> hess_lq;  // exact Hessian: 2 x n (lambda_b, q_b) values, row-major
+    std::vector<int> hess_lq;  // exact Hessian: 2 x n (lambda_b, q_b) values, row-major (planar: m = 2)
   };
 
   int var(int node) const { return (node - 1) * n_; }  // first variable of q_node (node >= 1)
@@ -161,7 +170,8 @@ class Transcription {
 
   const Problem* p_;
   PathObjective objective_;
-  int n_ = 0;
+  int n_ = 0, m_ = 0;  // joints, task rows (2 planar, 3 spatial)
+  std::shared_ptr<TranscriptionModel> model_;
   std::vector<double> t_;
   std::vector<TorquePoint> points_;
   std::vector<int> reported_;  // per node, the torque point returned in trajectory()
@@ -173,12 +183,13 @@ class Transcription {
   std::vector<int> hess_u_;                      // sum-squares: per u variable, its diagonal value
 
   // Buffers (the programme is evaluated from one thread).
-  mutable ChainWorkspace ws_;
   mutable MatrixXd q_;                // n x (N+1)
   mutable VectorXd qd_, qdd_, tau_;   // n
   mutable MatrixXd dq_, dqd_, dqdd_;  // n x n: d tau / d (q, qd, qdd) at a point
-  mutable Matrix2Xd J_;
-  struct AdBuffers;  // buffers of the differentiated recursions (transcription.cpp)
+  mutable MatrixXd J_;                // m x n
+  mutable VectorXd tip_, jt_;         // m, n
+  mutable MatrixXd djt_;              // n x n: d (J^T lambda_b) / d q_b
+  struct AdBuffers;  // buffers of the exact Hessian's recursions (transcription_hessian.cpp)
   std::shared_ptr<AdBuffers> ad_;
 };
 

@@ -9,14 +9,16 @@
 // ends and at path breakpoints, which are always nodes) and the derivatives are in transcription.hpp.
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
 // (auto) L-BFGS, and where it has not converged within lbfgs_iterations, the exact Hessian from
-// the same start. Why, and how the two compare: docs/performance-inf-global.md. The optimum
+// the same start. Why, and how the two compare: docs/performance-inf-global.md. The exact
+// Hessian is the planar chain's only: on a spatial arm (position task, m = 3) hessian=exact is
+// refused and auto is L-BFGS alone, capped at max_iter. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
 // errors).
 //
 // Initialisation: a local method's rollout (option init) interpolated at the nodes by cubic Hermite
-// interpolation of its (q, q_dot) and projected onto the path; if that rollout fails, hs-pinv's;
-// if that fails too, q0 carried along the path node by node (minimum-norm Gauss-Newton steps). The
+// interpolation of its (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates);
+// if that rollout fails, hs-pinv's; if that fails too, q0 carried along the path node by node (minimum-norm Gauss-Newton steps). The
 // initial s is the peak |tau'| of the initial positions under the transcription's own scheme.
 //
 // Mesh check (option mesh_check, on by default): after an ok solve at N intervals, a second solve at
@@ -108,8 +110,7 @@ struct IpoptL2GlobalOptions : WholePathOptions {
 // rollout's nodes (O(dt^4)), then projected onto the path.
 MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double>& t) {
   const int n = p.robot.dof();
-  const PlanarChain& chain = *p.robot.planar();
-  ChainWorkspace ws(chain);
+  RobotWorkspace ws(p.robot);
   MatrixXd q(n, static_cast<Eigen::Index>(t.size()));
   const auto& rt = tr.t;
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -123,7 +124,7 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
     const auto ca = static_cast<Eigen::Index>(a), cb = static_cast<Eigen::Index>(b);
     VectorXd qk = (2 * s3 - 3 * s2 + 1) * tr.q.col(ca) + (s3 - 2 * s2 + s) * H * tr.qd.col(ca) +
                   (-2 * s3 + 3 * s2) * tr.q.col(cb) + (s3 - s2) * H * tr.qd.col(cb);
-    project_to_point(chain, p.path->eval(t[k]).x, qk, ws);
+    project_to_point(p.robot, p.path->eval(t[k]).x, qk, ws);
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
   q.col(0) = p.q0;
@@ -132,14 +133,13 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
 
 // q0 carried along the path: each node's positions projected from the previous node's.
 MatrixXd carried(const Problem& p, const std::vector<double>& t) {
-  const PlanarChain& chain = *p.robot.planar();
-  ChainWorkspace ws(chain);
+  RobotWorkspace ws(p.robot);
   MatrixXd q(p.robot.dof(), static_cast<Eigen::Index>(t.size()));
   VectorXd qk = p.q0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (k > 0) {
       VectorXd trial = qk;
-      if (project_to_point(chain, p.path->eval(t[k]).x, trial, ws)) qk = trial;
+      if (project_to_point(p.robot, p.path->eval(t[k]).x, trial, ws)) qk = trial;
     }
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
@@ -214,9 +214,12 @@ class WholePathIpopt {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     PathResult res;
-    if (!p.robot.planar()) {  // the transcription's derivatives are the planar model's
+    // The exact Hessian's second derivatives are the planar model's: a spatial arm is L-BFGS only.
+    const bool exact_available = p.robot.planar() != nullptr;
+    if (options_.hessian == HessianKind::exact && !exact_available) {
       res.status = Status::solver_error;
-      res.message = std::string(name_) + " runs on planar chains only (spatial arms are not transcribed yet)";
+      res.message = std::string(name_) + ": hessian=exact is implemented for planar chains only; use hessian=lbfgs "
+                                         "or auto (L-BFGS alone on a spatial arm)";
       return res;
     }
     // Between the stages of the set-up, and at every Ipopt iteration: the run's stop and limit.
@@ -296,15 +299,22 @@ class WholePathIpopt {
       return solver.solve(q);
     };
     std::string hessian_used = options_.hessian == HessianKind::exact ? "exact" : "lbfgs";
-    const int first_cap = options_.hessian == HessianKind::automatic
+    // auto caps L-BFGS at lbfgs_iterations before the exact Hessian takes over; without an exact
+    // Hessian (a spatial arm) L-BFGS has the whole max_iter.
+    const int first_cap = options_.hessian == HessianKind::automatic && exact_available
                               ? std::min(options_.max_iter, options_.lbfgs_iterations)
                               : options_.max_iter;
     IpoptOutcome out = solve_with(*tr, first_cap);
     int iterations = out.iterations;
     // auto: L-BFGS did not converge within its share of iterations (a backend failure, the time
     // limit or an interrupt end the solve as they are): the exact Hessian from the same start.
-    if (options_.hessian == HessianKind::automatic && out.status != Status::ok && out.status != Status::time_limit &&
-        !out.interrupted && !stopped() && !out_of_time()) {
+    const bool fallback_wanted = options_.hessian == HessianKind::automatic && out.status != Status::ok &&
+                                 out.status != Status::time_limit && !out.interrupted && !stopped() && !out_of_time();
+    if (fallback_wanted && !exact_available)
+      res.events.push_back({0.0,
+                            "hessian_fallback_unavailable",
+                            {{"lbfgs_status", std::string(to_string(out.status))}, {"lbfgs_iterations", out.iterations}}});
+    if (fallback_wanted && exact_available) {
       res.events.push_back({0.0,
                             "hessian_fallback",
                             {{"lbfgs_status", std::string(to_string(out.status))},
@@ -321,6 +331,9 @@ class WholePathIpopt {
 
     res.status = out.status;
     res.message = "Ipopt: " + out.message;
+    if (fallback_wanted && !exact_available)
+      res.message += " (L-BFGS did not converge within " + std::to_string(first_cap) +
+                     " iterations; the exact-Hessian fallback is implemented for planar chains only)";
     if (out.status == Status::time_limit && context.time_limit_s > 0.0)  // Ipopt had what was left of it
       res.message = "the time limit of " + format_number(context.time_limit_s) + " s was reached in the solve (" +
                     res.message + ")";

@@ -1,0 +1,139 @@
+#include "solvers/kernels/transcription_model.hpp"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "problems/model/dual.hpp"
+#include "problems/model/planar_chain_derivatives.hpp"
+#include "problems/model/spatial_templates.hpp"
+
+namespace rrb {
+namespace {
+
+using VectorXdual = Eigen::Matrix<Dual, Eigen::Dynamic, 1>;
+
+// out_j = lambda . (linear part of J's column j) = lambda . (sv_j + sw_j x p_tip): every spatial
+// vector of the kinematics is at the world origin, so the tip point moves at v + w x p_tip.
+template <class S>
+void spatial_jt_times(const SpatialChain& c, const SpatialWorkspaceT<S>& ws, const Ref<const VectorXd>& lambda,
+                      std::vector<S>& out) {
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  const V3 l{S(lambda[0]), S(lambda[1]), S(lambda[2])};
+  for (std::size_t j = 0; j < c.bodies.size(); ++j) {
+    const V3 col = ws.sv[j] + ws.sw[j].cross(ws.p_tip);
+    out[j] = l.dot(col);
+  }
+}
+
+}  // namespace
+
+struct TranscriptionModel::Buffers {
+  explicit Buffers(const Robot& r) {
+    if (const PlanarChain* c = r.planar()) {
+      planar.emplace(*c);
+      ne = std::make_unique<NeBuffers<Dual>>(c->dof());
+      jt = std::make_unique<JtBuffers<Dual>>(c->dof());
+    }
+    if (const SpatialChain* c = r.spatial()) {
+      const int n = c->dof();
+      spatial.emplace(*c);
+      dual.emplace(*c);
+      J6.resize(6, n);
+      q.resize(n);
+      qd.resize(n);
+      qdd.resize(n);
+      tau.resize(n);
+      out.resize(static_cast<std::size_t>(n));
+    }
+  }
+  std::optional<ChainWorkspace> planar;
+  std::unique_ptr<NeBuffers<Dual>> ne;
+  std::unique_ptr<JtBuffers<Dual>> jt;
+  std::optional<SpatialWorkspace> spatial;
+  std::optional<SpatialWorkspaceT<Dual>> dual;
+  Matrix6Xd J6;
+  VectorXdual q, qd, qdd, tau;
+  std::vector<Dual> out;
+};
+
+TranscriptionModel::TranscriptionModel(const Problem& p)
+    : planar_(p.robot.planar()), spatial_(p.robot.spatial()), n_(p.robot.dof()), m_(p.task_dim()) {
+  if (m_ != p.robot.point_dim())
+    throw std::invalid_argument("the whole-path transcription tracks the tip point only (task of " +
+                                std::to_string(p.robot.point_dim()) + " rows), not a task of " + std::to_string(m_) +
+                                " rows");
+  b_ = std::make_unique<Buffers>(p.robot);
+}
+
+TranscriptionModel::~TranscriptionModel() = default;
+
+void TranscriptionModel::tip(const Ref<const VectorXd>& q, Ref<VectorXd> x) const {
+  if (planar_) {
+    x = end_effector(*planar_, q, *b_->planar);
+    return;
+  }
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  tip_pose(*spatial_, q, *b_->spatial, p, R);
+  x = p;
+}
+
+void TranscriptionModel::jacobian(const Ref<const VectorXd>& q, Ref<MatrixXd> J) const {
+  if (planar_) {
+    Matrix2Xd J2(2, n_);
+    rrb::jacobian(*planar_, q, *b_->planar, J2);
+    J = J2;
+    return;
+  }
+  spatial_jacobian(*spatial_, q, *b_->spatial, b_->J6);
+  J = b_->J6.topRows(3);
+}
+
+void TranscriptionModel::torque(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                                const Ref<const VectorXd>& qdd, Ref<VectorXd> tau) const {
+  if (planar_)
+    inverse_dynamics(*planar_, q, qd, qdd, *b_->planar, tau);
+  else
+    inverse_dynamics(*spatial_, q, qd, qdd, *b_->spatial, tau);
+}
+
+void TranscriptionModel::torque_derivatives(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
+                                            const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
+                                            Ref<MatrixXd> dqdd) const {
+  if (planar_) {
+    inverse_dynamics_derivatives(*planar_, q, qd, qdd, dq, dqd, dqdd, *b_->ne);
+    return;
+  }
+  Buffers& b = *b_;
+  for (int which = 0; which < 2; ++which) {
+    Ref<MatrixXd>& d = which == 0 ? dq : dqd;
+    for (int j = 0; j < n_; ++j) {
+      for (int i = 0; i < n_; ++i) {
+        b.q[i] = Dual(q[i], which == 0 && i == j ? 1.0 : 0.0);
+        b.qd[i] = Dual(qd[i], which == 1 && i == j ? 1.0 : 0.0);
+        b.qdd[i] = Dual(qdd[i]);
+      }
+      spatial_rnea_body(*spatial_, b.q, b.qd, &b.qdd, *b.dual, b.tau);
+      for (int i = 0; i < n_; ++i) d(i, j) = b.tau[i].d;
+    }
+  }
+  mass_matrix(*spatial_, q, *b.spatial, dqdd);
+}
+
+void TranscriptionModel::jt_derivative(const Ref<const VectorXd>& q, const Ref<const VectorXd>& lambda,
+                                       Ref<MatrixXd> d) const {
+  if (planar_) {
+    jacobian_transpose_derivative(*planar_, q, Vector2d(lambda[0], lambda[1]), d, *b_->jt);
+    return;
+  }
+  Buffers& b = *b_;
+  for (int j = 0; j < n_; ++j) {
+    for (int i = 0; i < n_; ++i) b.q[i] = Dual(q[i], i == j ? 1.0 : 0.0);
+    spatial_kinematics(*spatial_, b.q, *b.dual);
+    spatial_jt_times(*spatial_, *b.dual, lambda, b.out);
+    for (int i = 0; i < n_; ++i) d(i, j) = b.out[static_cast<std::size_t>(i)].d;
+  }
+}
+
+}  // namespace rrb

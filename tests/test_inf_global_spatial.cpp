@@ -1,0 +1,152 @@
+// The whole-path transcription on the spatial arms (position task, m = 3): its constraint Jacobian
+// and gradient against central finite differences on the Panda (a two-piece path, so that the
+// breakpoint's continuity rows and their 3 multipliers are in), the exact Hessian refused there, and
+// ipopt-inf-global / ipopt-l2-global on a short Panda path: the optimum tracks the path and its peak
+// is no higher than that of hs-pinv's positions on the same grid.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <set>
+#include <string>
+
+#include "bench/record/results_io.hpp"
+#include "bench/run/rollout.hpp"
+#include "bench/run/runner.hpp"
+#include "problems/io/problem_file.hpp"
+#include "solvers/kernels/transcription.hpp"
+#include "solvers/method.hpp"
+
+namespace rrb {
+namespace {
+
+nlohmann::json run(const Problem& p, const std::string& method, const OptionText& options = {}) {
+  return run_to_json(execute_run(p, MethodSpec{method, method, options}, RolloutOptions{}));
+}
+
+// panda-line over `duration` with the given time law (bang-bang: two pieces, a breakpoint in the middle).
+Problem short_panda(double duration, TimeLaw law) {
+  Problem p = load_catalogue_problem("panda-line");
+  const PathPoint a = p.path->eval(0.0), b = p.path->eval(p.duration);
+  // A shorter line (a quarter of the catalogue's), so that the short duration stays gentle.
+  const PointVector end = a.x + 0.25 * (b.x - a.x);
+  p.path = std::make_shared<StraightLinePath>(a.x, end, law, 0.0, duration);
+  p.duration = duration;
+  return p;
+}
+
+// Node positions of hs-pinv's rollout at the nearest rollout node (a feasible local trajectory).
+MatrixXd hs_pinv_positions(const Problem& p, const Transcription& tr) {
+  MadeMethod m = method_registry().make("hs-pinv", {});
+  m.method->reset(p);
+  RolloutOptions o;
+  o.record_series = true;
+  const RunRecord r = rollout(p, *m.method, o);
+  EXPECT_EQ(r.status, Status::ok) << r.message;
+  MatrixXd q(p.robot.dof(), static_cast<Eigen::Index>(tr.times().size()));
+  for (std::size_t k = 0; k < tr.times().size(); ++k) {
+    std::size_t best = 0;
+    for (std::size_t j = 0; j < r.series.t.size(); ++j)
+      if (std::abs(r.series.t[j] - tr.times()[k]) < std::abs(r.series.t[best] - tr.times()[k])) best = j;
+    q.col(static_cast<Eigen::Index>(k)) = r.series.q.col(static_cast<Eigen::Index>(best));
+  }
+  return q;
+}
+
+TEST(InfGlobalSpatial, ConstraintJacobianAndGradientMatchCentralDifferences) {
+  const Problem p = short_panda(0.6, TimeLaw::bang_bang);
+  ASSERT_TRUE(p.robot.spatial());
+  ASSERT_EQ(p.task_dim(), 3);
+  const int n = p.robot.dof();
+  for (PathObjective obj : {PathObjective::peak, PathObjective::sum_squares}) {
+    const Transcription tr(p, 8, obj);
+    ASSERT_EQ(tr.breakpoints(), 1);
+    const int N = tr.intervals();
+    const int tracking = 3 * N, continuity = n;
+    const int torque_rows = (obj == PathObjective::peak ? 2 : 1) * n * tr.torque_points();
+    EXPECT_EQ(tr.num_constraints(), tracking + continuity + torque_rows);
+    // Positions off the path and moving (nonzero velocities and accelerations), lambda_b random.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    MatrixXd q(n, N + 1);
+    for (int k = 0; k <= N; ++k)
+      for (int j = 0; j < n; ++j) q(j, k) = p.q0[j] + 0.3 * std::sin(0.7 * k + j) + u(rng);
+    VectorXd x = tr.pack(q);
+    for (int i = N * n; i < N * n + 3; ++i) x[i] += u(rng);
+    const NlpProblem nlp = tr.nlp();
+    EXPECT_TRUE(nlp.hessian_structure.empty());
+    const auto& st = nlp.jacobian_structure;
+    VectorXd values(static_cast<Eigen::Index>(st.size()));
+    nlp.jacobian(x, values);
+    MatrixXd exact = MatrixXd::Zero(nlp.m, nlp.n);
+    std::set<std::pair<int, int>> declared;
+    for (std::size_t k = 0; k < st.size(); ++k) {
+      EXPECT_TRUE(declared.insert(st[k]).second);
+      exact(st[k].first, st[k].second) = values[static_cast<Eigen::Index>(k)];
+    }
+    VectorXd grad(nlp.n);
+    nlp.grad_f(x, grad);
+    const double step = 1e-6;
+    double rel = 0.0, outside = 0.0, grad_err = 0.0;
+    VectorXd gp(nlp.m), gm(nlp.m);
+    for (int j = 0; j < nlp.n; ++j) {
+      VectorXd xp = x, xm = x;
+      xp[j] += step;
+      xm[j] -= step;
+      nlp.g(xp, gp);
+      nlp.g(xm, gm);
+      const VectorXd fd = (gp - gm) / (2 * step);
+      for (int i = 0; i < nlp.m; ++i) {
+        if (declared.count({i, j}))
+          rel = std::max(rel, std::abs(fd[i] - exact(i, j)) / std::max(1.0, std::abs(exact(i, j))));
+        else
+          outside = std::max(outside, std::abs(fd[i]));
+      }
+      grad_err = std::max(grad_err, std::abs((nlp.f(xp) - nlp.f(xm)) / (2 * step) - grad[j]) /
+                                        std::max(1.0, std::abs(grad[j])));
+    }
+    EXPECT_LT(rel, 1e-6);
+    EXPECT_EQ(outside, 0.0);
+    EXPECT_LT(grad_err, 1e-6);
+  }
+}
+
+TEST(InfGlobalSpatial, ExactHessianIsPlanarOnly) {
+  const Problem p = short_panda(0.6, TimeLaw::quintic);
+  EXPECT_THROW(Transcription(p, 8, PathObjective::peak, true), std::invalid_argument);
+  const nlohmann::json r = run(p, "ipopt-inf-global", {{"nodes", "8"}, {"hessian", "exact"}, {"init", "none"}});
+  EXPECT_EQ(r.at("status"), "solver_error");
+  EXPECT_NE(r.at("message").get<std::string>().find("planar chains only"), std::string::npos) << r.at("message");
+}
+
+// Both optima on a short two-piece Panda path: ok, on the path at the nodes, within the joint
+// ranges, and the minimised measure (the peak; the sum of |tau'|^2 over the torque points) no
+// higher than hs-pinv's positions give on the same grid.
+TEST(InfGlobalSpatial, OptimaTrackThePathAndBeatHsPinv) {
+  const Problem p = short_panda(0.6, TimeLaw::bang_bang);
+  const int N = 24;
+  const Transcription tr(p, N, PathObjective::peak), tr2(p, N, PathObjective::sum_squares);
+  const MatrixXd hs = hs_pinv_positions(p, tr);
+  const double hs_peak = tr.peak(tr.pack(hs));
+  const double hs_sum = tr2.objective_value(tr2.pack(hs));  // sum over the points of |tau'|^2
+  for (const char* method : {"ipopt-inf-global", "ipopt-l2-global"}) {
+    const nlohmann::json r = run(p, method, {{"nodes", std::to_string(N)}, {"mesh_check", "false"}});
+    ASSERT_EQ(r.at("status"), "ok") << method << ": " << r.at("message");
+    const nlohmann::json& c = r.at("counters");
+    EXPECT_EQ(c.at("hessian"), "lbfgs");
+    EXPECT_LT(c.at("node_path_error_max").get<double>(), 1e-7) << method;
+    EXPECT_EQ(r.at("summary").at("joint_limit_nodes").get<int>(), 0) << method;
+    const double pk = c.at("peak_all_points").get<double>();
+    const double obj = c.at("objective").get<double>();
+    std::cout << method << ": peak " << pk << ", objective " << obj << " (hs-pinv on the grid: peak " << hs_peak
+              << ", sum of squares " << hs_sum << "), " << c.at("ipopt_iterations") << " iterations\n";
+    if (std::string(method) == "ipopt-inf-global")
+      EXPECT_LE(pk, hs_peak + 1e-6);
+    else
+      EXPECT_LE(obj, hs_sum * (1 + 1e-6));
+  }
+}
+
+}  // namespace
+}  // namespace rrb
