@@ -103,8 +103,8 @@ TEST(InfGlobalSpatial, ConstraintJacobianAndGradientMatchCentralDifferences) {
         else
           outside = std::max(outside, std::abs(fd[i]));
       }
-      grad_err = std::max(grad_err, std::abs((nlp.f(xp) - nlp.f(xm)) / (2 * step) - grad[j]) /
-                                        std::max(1.0, std::abs(grad[j])));
+      grad_err = std::max(grad_err,
+                          std::abs((nlp.f(xp) - nlp.f(xm)) / (2 * step) - grad[j]) / std::max(1.0, std::abs(grad[j])));
     }
     EXPECT_LT(rel, 1e-6);
     EXPECT_EQ(outside, 0.0);

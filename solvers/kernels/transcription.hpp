@@ -189,7 +189,7 @@ class Transcription {
   mutable MatrixXd J_;                // m x n
   mutable VectorXd tip_, jt_;         // m, n
   mutable MatrixXd djt_;              // n x n: d (J^T lambda_b) / d q_b
-  struct AdBuffers;  // buffers of the exact Hessian's recursions (transcription_hessian.cpp)
+  struct AdBuffers;                   // buffers of the exact Hessian's recursions (transcription_hessian.cpp)
   std::shared_ptr<AdBuffers> ad_;
 };
 

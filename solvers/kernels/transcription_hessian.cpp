@@ -154,5 +154,4 @@ void Transcription::hessian_values(const VectorXd& x, double obj_factor, const V
   }
 }
 
-
 }  // namespace rrb

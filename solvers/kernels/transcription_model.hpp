@@ -37,9 +37,8 @@ class TranscriptionModel {
   void torque(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,
               Ref<VectorXd> tau) const;
   // d tau / d q, d tau / d qd, d tau / d qdd (n x n each).
-  void torque_derivatives(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,
-                          const Ref<const VectorXd>& qdd, Ref<MatrixXd> dq, Ref<MatrixXd> dqd,
-                          Ref<MatrixXd> dqdd) const;
+  void torque_derivatives(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,
+                          Ref<MatrixXd> dq, Ref<MatrixXd> dqd, Ref<MatrixXd> dqdd) const;
   // d (J(q)^T lambda) / d q (n x n), lambda: m.
   void jt_derivative(const Ref<const VectorXd>& q, const Ref<const VectorXd>& lambda, Ref<MatrixXd> d) const;
 

@@ -16,10 +16,12 @@
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
 // errors).
 //
-// Initialisation: a local method's rollout (option init) interpolated at the nodes by cubic Hermite
-// interpolation of its (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates);
-// if that rollout fails, hs-pinv's; if that fails too, q0 carried along the path node by node (minimum-norm Gauss-Newton steps). The
-// initial s is the peak |tau'| of the initial positions under the transcription's own scheme.
+// Initialisation: a local method's rollout (option init; auto: hs-min-torque-range on a planar
+// chain, hs-pinv on a spatial arm) interpolated at the nodes by cubic Hermite interpolation of its
+// (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates); if that rollout
+// fails, hs-pinv's; if that fails too, q0 carried along the path node by node (minimum-norm
+// Gauss-Newton steps). The initial s is the peak |tau'| of the initial positions under the
+// transcription's own scheme.
 //
 // Mesh check (option mesh_check, on by default): after an ok solve at N intervals, a second solve at
 // 2N started from the first's trajectory; the change of the minimised measure (the peak, absolute;
@@ -54,13 +56,13 @@ const ChoiceTable<HessianKind> kHessians{
 // 3000, mumps).
 struct WholePathOptions : IpoptOptions {
   WholePathOptions() : IpoptOptions{1e-8, 3000} {}
-  int nodes = 100;                            // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
-  std::string init = "hs-min-torque-range";   // local method whose rollout starts the solve ("none": q0)
-  double max_cpu_time = 600.0;                // s, Ipopt max_cpu_time
-  int print_level = 0;                        // Ipopt print_level (0: silent)
+  int nodes = 100;                               // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
+  std::string init = "auto";                     // local method whose rollout starts the solve ("none": q0)
+  double max_cpu_time = 600.0;                   // s, Ipopt max_cpu_time
+  int print_level = 0;                           // Ipopt print_level (0: silent)
   HessianKind hessian = HessianKind::automatic;  // auto: lbfgs, then exact if it did not converge
-  int lbfgs_iterations = 500;                      // auto: the L-BFGS solve's iteration cap
-  bool mesh_check = true;                          // solve again at 2N from the answer, and compare
+  int lbfgs_iterations = 500;                    // auto: the L-BFGS solve's iteration cap
+  bool mesh_check = true;                        // solve again at 2N from the answer, and compare
 
   template <class O>
   static void declare_shared(OptionBinder<O>& b) {
@@ -70,8 +72,10 @@ struct WholePathOptions : IpoptOptions {
               0, 100000);
     b.choice("init", static_cast<std::string O::*>(&WholePathOptions::init),
              "local method whose rollout initialises the solve (falls back to hs-pinv, then to q0 carried "
-             "along the path); none: q0 carried along the path",
-             {"hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma", "none"});
+             "along the path); none: q0 carried along the path; auto: hs-min-torque-range on a planar chain, "
+             "hs-pinv on a spatial arm",
+             {"auto", "hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma",
+              "none"});
     declare_ipopt_options(b, "Ipopt iteration cap", 1000000);
     b.real("max_cpu_time", static_cast<double O::*>(&WholePathOptions::max_cpu_time), "Ipopt CPU-time limit in seconds",
            Range::positive());
@@ -218,8 +222,9 @@ class WholePathIpopt {
     const bool exact_available = p.robot.planar() != nullptr;
     if (options_.hessian == HessianKind::exact && !exact_available) {
       res.status = Status::solver_error;
-      res.message = std::string(name_) + ": hessian=exact is implemented for planar chains only; use hessian=lbfgs "
-                                         "or auto (L-BFGS alone on a spatial arm)";
+      res.message = std::string(name_) +
+                    ": hessian=exact is implemented for planar chains only; use hessian=lbfgs "
+                    "or auto (L-BFGS alone on a spatial arm)";
       return res;
     }
     // Between the stages of the set-up, and at every Ipopt iteration: the run's stop and limit.
@@ -254,14 +259,19 @@ class WholePathIpopt {
 
     // Initial positions: the trajectory given, else the requested rollout, then hs-pinv's, then q0
     // carried along the path.
+    // auto: hs-min-torque-range's rollout on a planar chain; on the arms it leaves the joint ranges
+    // and peaks far above hs-pinv's (docs/performance-inf-global.md, "The arms"), so hs-pinv there.
+    const std::string init = options_.init != "auto" ? options_.init
+                             : p.robot.planar()      ? "hs-min-torque-range"
+                                                     : "hs-pinv";
     std::string used = "none";
     Trajectory guess;
     if (start_from) {
       guess = *start_from;
       used = "the solve at " + std::to_string((guess.t.size() - 1)) + " intervals";
-    } else if (options_.init != "none" && context.rollout_local) {
-      std::vector<std::string> specs{options_.init};
-      if (options_.init != "hs-pinv") specs.push_back("hs-pinv");
+    } else if (init != "none" && context.rollout_local) {
+      std::vector<std::string> specs{init};
+      if (init != "hs-pinv") specs.push_back("hs-pinv");
       for (const std::string& spec : specs) {
         try {
           guess = context.rollout_local(spec);
@@ -273,8 +283,7 @@ class WholePathIpopt {
           break;
         }
       }
-      if (used != options_.init)
-        res.events.push_back({0.0, "init_fallback", {{"requested", options_.init}, {"used", used}}});
+      if (used != init) res.events.push_back({0.0, "init_fallback", {{"requested", init}, {"used", used}}});
     }
     if (stopped() || out_of_time()) return stop_early("while initialising");
     const MatrixXd q_init = guess.t.size() >= 2 ? sample(p, guess, tr->times()) : carried(p, tr->times());
@@ -311,9 +320,10 @@ class WholePathIpopt {
     const bool fallback_wanted = options_.hessian == HessianKind::automatic && out.status != Status::ok &&
                                  out.status != Status::time_limit && !out.interrupted && !stopped() && !out_of_time();
     if (fallback_wanted && !exact_available)
-      res.events.push_back({0.0,
-                            "hessian_fallback_unavailable",
-                            {{"lbfgs_status", std::string(to_string(out.status))}, {"lbfgs_iterations", out.iterations}}});
+      res.events.push_back(
+          {0.0,
+           "hessian_fallback_unavailable",
+           {{"lbfgs_status", std::string(to_string(out.status))}, {"lbfgs_iterations", out.iterations}}});
     if (fallback_wanted && exact_available) {
       res.events.push_back({0.0,
                             "hessian_fallback",
