@@ -1,8 +1,9 @@
 // The whole-path transcription on the spatial arms (position task, m = 3): its constraint Jacobian
 // and gradient against central finite differences on the Panda (a two-piece path, so that the
-// breakpoint's continuity rows and their 3 multipliers are in), the exact Hessian refused there, and
-// ipopt-inf-global / ipopt-l2-global on a short Panda path: the optimum tracks the path and its peak
-// is no higher than that of hs-pinv's positions on the same grid.
+// breakpoint's continuity rows and their 3 multipliers are in), the 3-D projection onto the path
+// that the initialisation uses, the exact Hessian refused there, and ipopt-inf-global /
+// ipopt-l2-global on a short Panda path: each optimum tracks the path, and its minimised measure is
+// no higher than that of hs-pinv's positions on the same grid.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "bench/run/rollout.hpp"
 #include "bench/run/runner.hpp"
 #include "problems/io/problem_file.hpp"
+#include "problems/model/inverse_kinematics.hpp"
 #include "solvers/kernels/transcription.hpp"
 #include "solvers/method.hpp"
 
@@ -109,6 +111,28 @@ TEST(InfGlobalSpatial, ConstraintJacobianAndGradientMatchCentralDifferences) {
     EXPECT_LT(rel, 1e-6);
     EXPECT_EQ(outside, 0.0);
     EXPECT_LT(grad_err, 1e-6);
+  }
+}
+
+// The initial projection onto the path: 3-D Gauss-Newton on both arms lands on the point from a
+// perturbed start, and moves little.
+TEST(InfGlobalSpatial, ProjectionPutsTheArmTipOnA3dPoint) {
+  for (const char* name : {"panda-line", "iiwa-line"}) {
+    const Problem p = load_catalogue_problem(name);
+    RobotWorkspace ws(p.robot);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    for (double t : {0.3, 1.0, 1.7}) {
+      const PointVector target = p.path->eval(t).x;
+      VectorXd q = p.q0;
+      for (int j = 0; j < q.size(); ++j) q[j] += u(rng);
+      const VectorXd start = q;
+      ASSERT_TRUE(project_to_point(p.robot, target, q, ws)) << name << " t = " << t;
+      PointVector x;
+      tip_point(p.robot, q, ws, x);
+      EXPECT_LT((x - target).norm(), 1e-10) << name;
+      EXPECT_LT((q - start).norm(), 1.0) << name;
+    }
   }
 }
 
