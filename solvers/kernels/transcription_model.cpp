@@ -32,6 +32,7 @@ struct TranscriptionModel::Buffers {
   explicit Buffers(const Robot& r) {
     if (const PlanarChain* c = r.planar()) {
       planar.emplace(*c);
+      J2.resize(2, c->dof());
       ne = std::make_unique<NeBuffers<Dual>>(c->dof());
       jt = std::make_unique<JtBuffers<Dual>>(c->dof());
     }
@@ -48,6 +49,7 @@ struct TranscriptionModel::Buffers {
     }
   }
   std::optional<ChainWorkspace> planar;
+  Matrix2Xd J2;
   std::unique_ptr<NeBuffers<Dual>> ne;
   std::unique_ptr<JtBuffers<Dual>> jt;
   std::optional<SpatialWorkspace> spatial;
@@ -81,9 +83,8 @@ void TranscriptionModel::tip(const Ref<const VectorXd>& q, Ref<VectorXd> x) cons
 
 void TranscriptionModel::jacobian(const Ref<const VectorXd>& q, Ref<MatrixXd> J) const {
   if (planar_) {
-    Matrix2Xd J2(2, n_);
-    rrb::jacobian(*planar_, q, *b_->planar, J2);
-    J = J2;
+    rrb::jacobian(*planar_, q, *b_->planar, b_->J2);
+    J = b_->J2;
     return;
   }
   spatial_jacobian(*spatial_, q, *b_->spatial, b_->J6);
