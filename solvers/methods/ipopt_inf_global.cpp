@@ -342,7 +342,7 @@ class WholePathIpopt {
     res.status = out.status;
     res.message = "Ipopt: " + out.message;
     if (fallback_wanted && !exact_available)
-      res.message += " (L-BFGS did not converge within " + std::to_string(first_cap) +
+      res.message += " (L-BFGS stopped without converging after " + std::to_string(out.iterations) +
                      " iterations; the exact-Hessian fallback is implemented for planar chains only)";
     if (out.status == Status::time_limit && context.time_limit_s > 0.0)  // Ipopt had what was left of it
       res.message = "the time limit of " + format_number(context.time_limit_s) + " s was reached in the solve (" +
