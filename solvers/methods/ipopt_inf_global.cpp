@@ -9,15 +9,19 @@
 // ends and at path breakpoints, which are always nodes) and the derivatives are in transcription.hpp.
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
 // (auto) L-BFGS, and where it has not converged within lbfgs_iterations, the exact Hessian from
-// the same start. Why, and how the two compare: docs/performance-inf-global.md. The optimum
+// the same start. Why, and how the two compare: docs/performance-inf-global.md. The exact
+// Hessian is the planar chain's only: on a spatial arm (position task, m = 3) hessian=exact is
+// refused and auto is L-BFGS alone, capped at max_iter. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
 // errors).
 //
-// Initialisation: a local method's rollout (option init) interpolated at the nodes by cubic Hermite
-// interpolation of its (q, q_dot) and projected onto the path; if that rollout fails, hs-pinv's;
-// if that fails too, q0 carried along the path node by node (minimum-norm Gauss-Newton steps). The
-// initial s is the peak |tau'| of the initial positions under the transcription's own scheme.
+// Initialisation: a local method's rollout (option init; auto: hs-min-torque-range on a planar
+// chain, hs-pinv on a spatial arm) interpolated at the nodes by cubic Hermite interpolation of its
+// (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates); if that rollout
+// fails, hs-pinv's; if that fails too, q0 carried along the path node by node (minimum-norm
+// Gauss-Newton steps). The initial s is the peak |tau'| of the initial positions under the
+// transcription's own scheme.
 //
 // Mesh check (option mesh_check, on by default): after an ok solve at N intervals, a second solve at
 // 2N started from the first's trajectory; the change of the minimised measure (the peak, absolute;
@@ -52,13 +56,13 @@ const ChoiceTable<HessianKind> kHessians{
 // 3000, mumps).
 struct WholePathOptions : IpoptOptions {
   WholePathOptions() : IpoptOptions{1e-8, 3000} {}
-  int nodes = 100;                            // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
-  std::string init = "hs-min-torque-range";   // local method whose rollout starts the solve ("none": q0)
-  double max_cpu_time = 600.0;                // s, Ipopt max_cpu_time
-  int print_level = 0;                        // Ipopt print_level (0: silent)
+  int nodes = 100;                               // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
+  std::string init = "auto";                     // local method whose rollout starts the solve ("none": q0)
+  double max_cpu_time = 600.0;                   // s, Ipopt max_cpu_time
+  int print_level = 0;                           // Ipopt print_level (0: silent)
   HessianKind hessian = HessianKind::automatic;  // auto: lbfgs, then exact if it did not converge
-  int lbfgs_iterations = 500;                      // auto: the L-BFGS solve's iteration cap
-  bool mesh_check = true;                          // solve again at 2N from the answer, and compare
+  int lbfgs_iterations = 500;                    // auto: the L-BFGS solve's iteration cap
+  bool mesh_check = true;                        // solve again at 2N from the answer, and compare
 
   template <class O>
   static void declare_shared(OptionBinder<O>& b) {
@@ -68,8 +72,10 @@ struct WholePathOptions : IpoptOptions {
               0, 100000);
     b.choice("init", static_cast<std::string O::*>(&WholePathOptions::init),
              "local method whose rollout initialises the solve (falls back to hs-pinv, then to q0 carried "
-             "along the path); none: q0 carried along the path",
-             {"hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma", "none"});
+             "along the path); none: q0 carried along the path; auto: hs-min-torque-range on a planar chain, "
+             "hs-pinv on a spatial arm",
+             {"auto", "hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma",
+              "none"});
     declare_ipopt_options(b, "Ipopt iteration cap", 1000000);
     b.real("max_cpu_time", static_cast<double O::*>(&WholePathOptions::max_cpu_time), "Ipopt CPU-time limit in seconds",
            Range::positive());
@@ -108,8 +114,7 @@ struct IpoptL2GlobalOptions : WholePathOptions {
 // rollout's nodes (O(dt^4)), then projected onto the path.
 MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double>& t) {
   const int n = p.robot.dof();
-  const PlanarChain& chain = *p.robot.planar();
-  ChainWorkspace ws(chain);
+  RobotWorkspace ws(p.robot);
   MatrixXd q(n, static_cast<Eigen::Index>(t.size()));
   const auto& rt = tr.t;
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -123,7 +128,7 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
     const auto ca = static_cast<Eigen::Index>(a), cb = static_cast<Eigen::Index>(b);
     VectorXd qk = (2 * s3 - 3 * s2 + 1) * tr.q.col(ca) + (s3 - 2 * s2 + s) * H * tr.qd.col(ca) +
                   (-2 * s3 + 3 * s2) * tr.q.col(cb) + (s3 - s2) * H * tr.qd.col(cb);
-    project_to_point(chain, p.path->eval(t[k]).x, qk, ws);
+    project_to_point(p.robot, p.path->eval(t[k]).x, qk, ws);
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
   q.col(0) = p.q0;
@@ -132,14 +137,13 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
 
 // q0 carried along the path: each node's positions projected from the previous node's.
 MatrixXd carried(const Problem& p, const std::vector<double>& t) {
-  const PlanarChain& chain = *p.robot.planar();
-  ChainWorkspace ws(chain);
+  RobotWorkspace ws(p.robot);
   MatrixXd q(p.robot.dof(), static_cast<Eigen::Index>(t.size()));
   VectorXd qk = p.q0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (k > 0) {
       VectorXd trial = qk;
-      if (project_to_point(chain, p.path->eval(t[k]).x, trial, ws)) qk = trial;
+      if (project_to_point(p.robot, p.path->eval(t[k]).x, trial, ws)) qk = trial;
     }
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
@@ -214,9 +218,13 @@ class WholePathIpopt {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     PathResult res;
-    if (!p.robot.planar()) {  // the transcription's derivatives are the planar model's
+    // The exact Hessian's second derivatives are the planar model's: a spatial arm is L-BFGS only.
+    const bool exact_available = p.robot.planar() != nullptr;
+    if (options_.hessian == HessianKind::exact && !exact_available) {
       res.status = Status::solver_error;
-      res.message = std::string(name_) + " runs on planar chains only (spatial arms are not transcribed yet)";
+      res.message = std::string(name_) +
+                    ": hessian=exact is implemented for planar chains only; use hessian=lbfgs "
+                    "or auto (L-BFGS alone on a spatial arm)";
       return res;
     }
     // Between the stages of the set-up, and at every Ipopt iteration: the run's stop and limit.
@@ -251,14 +259,19 @@ class WholePathIpopt {
 
     // Initial positions: the trajectory given, else the requested rollout, then hs-pinv's, then q0
     // carried along the path.
+    // auto: hs-min-torque-range's rollout on a planar chain; on the arms it leaves the joint ranges
+    // and peaks far above hs-pinv's (docs/performance-inf-global.md, "The arms"), so hs-pinv there.
+    const std::string init = options_.init != "auto" ? options_.init
+                             : p.robot.planar()      ? "hs-min-torque-range"
+                                                     : "hs-pinv";
     std::string used = "none";
     Trajectory guess;
     if (start_from) {
       guess = *start_from;
       used = "the solve at " + std::to_string((guess.t.size() - 1)) + " intervals";
-    } else if (options_.init != "none" && context.rollout_local) {
-      std::vector<std::string> specs{options_.init};
-      if (options_.init != "hs-pinv") specs.push_back("hs-pinv");
+    } else if (init != "none" && context.rollout_local) {
+      std::vector<std::string> specs{init};
+      if (init != "hs-pinv") specs.push_back("hs-pinv");
       for (const std::string& spec : specs) {
         try {
           guess = context.rollout_local(spec);
@@ -270,8 +283,7 @@ class WholePathIpopt {
           break;
         }
       }
-      if (used != options_.init)
-        res.events.push_back({0.0, "init_fallback", {{"requested", options_.init}, {"used", used}}});
+      if (used != init) res.events.push_back({0.0, "init_fallback", {{"requested", init}, {"used", used}}});
     }
     if (stopped() || out_of_time()) return stop_early("while initialising");
     const MatrixXd q_init = guess.t.size() >= 2 ? sample(p, guess, tr->times()) : carried(p, tr->times());
@@ -296,15 +308,23 @@ class WholePathIpopt {
       return solver.solve(q);
     };
     std::string hessian_used = options_.hessian == HessianKind::exact ? "exact" : "lbfgs";
-    const int first_cap = options_.hessian == HessianKind::automatic
+    // auto caps L-BFGS at lbfgs_iterations before the exact Hessian takes over; without an exact
+    // Hessian (a spatial arm) L-BFGS has the whole max_iter.
+    const int first_cap = options_.hessian == HessianKind::automatic && exact_available
                               ? std::min(options_.max_iter, options_.lbfgs_iterations)
                               : options_.max_iter;
     IpoptOutcome out = solve_with(*tr, first_cap);
     int iterations = out.iterations;
     // auto: L-BFGS did not converge within its share of iterations (a backend failure, the time
     // limit or an interrupt end the solve as they are): the exact Hessian from the same start.
-    if (options_.hessian == HessianKind::automatic && out.status != Status::ok && out.status != Status::time_limit &&
-        !out.interrupted && !stopped() && !out_of_time()) {
+    const bool fallback_wanted = options_.hessian == HessianKind::automatic && out.status != Status::ok &&
+                                 out.status != Status::time_limit && !out.interrupted && !stopped() && !out_of_time();
+    if (fallback_wanted && !exact_available)
+      res.events.push_back(
+          {0.0,
+           "hessian_fallback_unavailable",
+           {{"lbfgs_status", std::string(to_string(out.status))}, {"lbfgs_iterations", out.iterations}}});
+    if (fallback_wanted && exact_available) {
       res.events.push_back({0.0,
                             "hessian_fallback",
                             {{"lbfgs_status", std::string(to_string(out.status))},
@@ -321,6 +341,9 @@ class WholePathIpopt {
 
     res.status = out.status;
     res.message = "Ipopt: " + out.message;
+    if (fallback_wanted && !exact_available)
+      res.message += " (L-BFGS stopped without converging after " + std::to_string(out.iterations) +
+                     " iterations; the exact-Hessian fallback is implemented for planar chains only)";
     if (out.status == Status::time_limit && context.time_limit_s > 0.0)  // Ipopt had what was left of it
       res.message = "the time limit of " + format_number(context.time_limit_s) + " s was reached in the solve (" +
                     res.message + ")";
