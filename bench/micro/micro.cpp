@@ -1,6 +1,7 @@
 // Google Benchmark micro-benchmarks (issue #7): the model's pieces, one RK4 step of every registered
 // local method, and a "floor" (what any method's stage must at least do: evaluate M, h, J and
-// J_dot q_dot, and factorise one n x n matrix), on generated chains (problems/generate.hpp).
+// J_dot q_dot, and factorise one n x n matrix), on generated chains (problems/generate.hpp) and,
+// for the steps and the floor, on the Panda's panda-line ("step/M/panda", "dyn/floor/panda").
 //
 // A step is what the rollout does in one step (bench/rollout.cpp) and times as the method's step:
 // four stages, each evaluate_stage then the method's evaluate, begin_step before the first, with
@@ -32,6 +33,7 @@
 
 #include "bench/micro/lp_peers.hpp"
 #include "bench/run/runner.hpp"
+#include "problems/io/problem_file.hpp"
 #include "problems/io/generate.hpp"
 #include "problems/load_measures.hpp"
 #include "solvers/method.hpp"
@@ -40,6 +42,9 @@ namespace rrb {
 namespace {
 
 const std::vector<int> kSizes = {3, 4, 8, 16, 32};
+// The Panda's case (panda-line, a position task), keyed apart from the chains' sizes.
+constexpr int kPanda = -7;
+constexpr double kPandaT = 1.0;  // s: its state is hs-pinv's node here, mid-path and in motion
 constexpr double kBandR = 0.23;   // TMA's default band half-width
 constexpr double kLatestT = 0.3;  // s, the state is the latest in-band node up to this time
 
@@ -55,14 +60,20 @@ const Case& case_for(int n) {
   static std::map<int, std::unique_ptr<Case>> cache;
   auto& c = cache[n];
   if (c) return *c;
-  c = std::make_unique<Case>(Case{generate_chain(n), {}, {}, {}, 0.0, 0.0, 0});
+  c = std::make_unique<Case>(
+      Case{n == kPanda ? load_catalogue_problem("panda-line") : generate_chain(n), {}, {}, {}, 0.0, 0.0, 0});
   const Problem& p = c->p;
   RolloutOptions o;
   o.record_series = true;
   const RunRecord r = run_local(p, MethodSpec{"hs-pinv", "hs-pinv", {}}, o);
   Eigen::Index k = 0;
   for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(r.series.t.size()) - 1; ++j) {
-    if (r.series.t[static_cast<std::size_t>(j)] > kLatestT) break;
+    const double t = r.series.t[static_cast<std::size_t>(j)];
+    if (n == kPanda) {  // the node nearest kPandaT
+      if (t <= kPandaT) k = j;
+      continue;
+    }
+    if (t > kLatestT) break;
     if (in_band(r.series.tau_norm.col(j), kBandR)) k = j;
   }
   const auto kk = static_cast<std::size_t>(k);
@@ -86,6 +97,22 @@ const std::vector<std::pair<Piece, std::string>> kPieces = {{Piece::J, "J"},
                                                             {Piece::four_calls, "J_Jdqd_M_h_apart"},
                                                             {Piece::stage, "evaluate_stage"},
                                                             {Piece::floor, "floor"}};
+
+// The Panda's floor: its one-pass stage (M, h, J, J_dot q_dot) and the LLT of M.
+void bm_panda_floor(benchmark::State& state) {
+  const Case& c = case_for(kPanda);
+  RobotWorkspace ws(c.p.robot);
+  StageData s(c.p);
+  Eigen::LLT<MatrixXd> llt(c.p.robot.dof());
+  for (auto _ : state) {
+    evaluate_stage(c.p, c.t, c.piece, c.q, c.qd, ws, s);
+    llt.compute(s.M);
+    benchmark::DoNotOptimize(llt.matrixLLT().data());
+    benchmark::DoNotOptimize(s.h.data());
+    benchmark::DoNotOptimize(s.J.data());
+    benchmark::ClobberMemory();
+  }
+}
 
 void bm_piece(benchmark::State& state, Piece piece, int n) {
   const Case& c = case_for(n);
@@ -316,7 +343,7 @@ double exponent(const std::vector<std::pair<int, double>>& v) {
 }
 
 std::string full_name(const std::string& group, const std::string& item, int n) {
-  return group + "/" + item + "/" + std::to_string(n);
+  return group + "/" + item + "/" + (n == kPanda ? std::string("panda") : std::to_string(n));
 }
 
 void print_summary(const Collector& col) {
@@ -393,6 +420,28 @@ void print_summary(const Collector& col) {
                 tm / (4 * floor3), note.c_str());
   }
 
+  // The Panda on panda-line (position task, m = 3): the same comparison, and lp-inf-local in us.
+  const double floor7 = time("dyn", "floor", kPanda);
+  std::printf("\n== Methods on the Panda (panda-line at t = %.1f s) against its floor (one-pass stage and the\n"
+              "   LLT of M: %.1f ns); targets: closed-form methods <= 3 floors a stage, lp-inf-local <= 10 us ==\n",
+              kPandaT, floor7);
+  std::printf("  %-22s %12s %14s\n", "method", "step (ns)", "step/(4 floor)");
+  const std::vector<std::string> closed_form = {"hs-pinv",       "hs-inertia-pinv", "hs-min-torque", "hs-min-torque-range",
+                                                "nk-inv-inertia", "weighted-pinv",  "tma"};
+  for (const auto& info : method_registry().list()) {
+    if (info.kind != MethodKind::local) continue;
+    const double t = time("step", info.name, kPanda);
+    std::string note;
+    if (result("step", info.name, kPanda).mode_changes > 0) note += " [changed mode in the timed loop]";
+    if (!std::isfinite(t / floor7))
+      note += " (not run, or failed)";
+    else if (std::find(closed_form.begin(), closed_form.end(), info.name) != closed_form.end())
+      note += t / (4 * floor7) <= 3.0 ? " target met" : " TARGET MISSED";
+    else if (info.name == "lp-inf-local")
+      note += t <= 10e3 ? " target met" : " TARGET MISSED";
+    std::printf("  %-22s %12.1f %14.2f%s\n", info.name.c_str(), t, t / (4 * floor7), note.c_str());
+  }
+
   std::printf("\n== Fitted exponent p of CPU time ~ n^p, over n = 3..32 and n = 8..32 ==\n");
   for (const auto& [piece, name] : kPieces) {
     const auto [all, large] = fits("dyn", name);
@@ -417,10 +466,17 @@ void register_all() {
         bm_piece(s, pc, n);
       })->Unit(benchmark::kNanosecond);
     }
+  {
+    const std::string full = full_name("dyn", "floor", kPanda);
+    keys()[full] = {"dyn", "floor", kPanda};
+    benchmark::RegisterBenchmark(full.c_str(), bm_panda_floor)->Unit(benchmark::kNanosecond);
+  }
+  std::vector<int> step_cases = kSizes;
+  step_cases.push_back(kPanda);
   for (const bool with_model : {true, false})
     for (const auto& info : method_registry().list()) {
       if (info.kind != MethodKind::local) continue;  // whole-path methods have no step
-      for (int n : kSizes) {
+      for (int n : with_model ? step_cases : kSizes) {
         const std::string group = with_model ? "step" : "method";
         const std::string full = full_name(group, info.name, n);
         keys()[full] = {group, info.name, n};
