@@ -1,5 +1,6 @@
 // The hot loop allocates nothing: a closed-form method's step (begin_step, then four stages of
-// evaluate_stage and evaluate) once warm, and the rollout's own loop. Also checks the
+// evaluate_stage and evaluate) once warm, on tasks of m = 2 (generated planar chains), 3 and 6 rows
+// (the Panda's position and pose tasks), and the rollout's own loop. Also checks the
 // allocation-free linear algebra that replaced allocating Eigen calls against those calls.
 //
 // This binary replaces the global operator new and delete, and the C allocator (malloc, calloc,
@@ -292,11 +293,15 @@ long allocations() { return g_new_calls + g_malloc_calls; }
 struct Case {
   std::string method;
   int n;
-  OptionText options;  // {} or {damping: 1}
+  OptionText options;   // {} or {damping: 1}
+  std::string problem;  // a catalogue problem (an arm's task of m = 3 or 6 rows), else the generated chain of n
 };
 
+Problem case_problem(const Case& c) { return c.problem.empty() ? generate_chain(c.n) : load_catalogue_problem(c.problem); }
+
 void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.method << (c.options.empty() ? "" : ":damping=1") << " on chain-" << c.n << "-gen";
+  *os << c.method << (c.options.empty() ? "" : ":damping=1") << " on "
+      << (c.problem.empty() ? "chain-" + std::to_string(c.n) + "-gen" : c.problem);
 }
 
 bool declares_damping(const std::string& method) {
@@ -310,10 +315,16 @@ bool declares_damping(const std::string& method) {
 std::vector<Case> cases() {
   std::vector<Case> v;
   for (const auto& m : tested_methods())
-    for (int n : {3, 4, 8}) {
-      v.push_back({m, n, {}});
-      if (declares_damping(m)) v.push_back({m, n, {{"damping", "1"}}});
+  {
+    for (int n : {3, 4, 8}) {  // planar chains: m = 2
+      v.push_back({m, n, {}, ""});
+      if (declares_damping(m)) v.push_back({m, n, {{"damping", "1"}}, ""});
     }
+    // m = 3 and 6. TMA modifies (logs an event) at nearly every step on the arms, which leaves too
+    // few quiet steps to count; its steps without a modification are counted on the chains.
+    if (m != "tma")
+      for (const char* arm : {"panda-line", "panda-pose-line"}) v.push_back({m, 7, {}, arm});
+  }
   return v;
 }
 
@@ -335,7 +346,7 @@ constexpr int kWarm = 10, kSteps = 1000;
 // chain-8-gen at 0.48 s, the null-space methods' whiplash), which is theirs to report.
 TEST_P(StepAllocations, NoneAlongThePathOnceWarm) {
   const Case c = GetParam();
-  const Problem p = generate_chain(c.n);
+  const Problem p = case_problem(c);
   MadeMethod m = method_registry().make(c.method, c.options);
   m.method->reset(p);
   Stepper stepper(p, *m.method);
@@ -377,6 +388,7 @@ TEST_P(StepAllocations, NoneAlongThePathOnceWarm) {
 // counted steps, TMA's modification and re-plan counts must stay at 0, and nothing may allocate.
 TEST_P(StepAllocations, NoneAtAStateInTmasBand) {
   const Case c = GetParam();
+  if (!c.problem.empty()) GTEST_SKIP() << "the in-band state is a generated chain's; the arms are checked along their path";
   const Problem p = generate_chain(c.n);
   int node = 0;
   VectorXd q, qd;
@@ -420,7 +432,8 @@ TEST_P(StepAllocations, NoneAtAStateInTmasBand) {
 INSTANTIATE_TEST_SUITE_P(Registry, StepAllocations, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& i) {
                            std::string s = i.param.method + "_n" + std::to_string(i.param.n) +
-                                           (i.param.options.empty() ? "" : "_damping");
+                                           (i.param.options.empty() ? "" : "_damping") +
+                                           (i.param.problem.empty() ? "" : "_" + i.param.problem);
                            for (char& ch : s)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return s;
