@@ -133,7 +133,9 @@ class LpInfLocal final : public LocalMethod {
     free_.resize(m);
     qr_j_ = Eigen::ColPivHouseholderQR<MatrixXd>(m, n);
     have_warm_ = false;
-    llt_m_ = Eigen::LLT<MatrixXd>(n);
+    // Sized by a factorisation, which also sets its status: LLT(n) leaves the status unset, and
+    // moving that into llt_m_ reads an invalid enum (UBSan, make sanitize).
+    llt_m_.compute(MatrixXd::Identity(n, n));
     y_.resize(n, m);
     up_ = p.robot.tau_max();
     down_ = -p.robot.tau_min();
