@@ -99,6 +99,25 @@ TaskKind parse_task(const JsonField& root, const Robot& robot) {
   f->fail("\"position\" or \"pose\"");
 }
 
+// A "segments" array of a path or an orientation: 1 to kMaxSegments objects, each read by
+// read(segment, index) into a Segment with t0 < t1, each starting where the one before ends.
+template <class Segment, class Read>
+std::vector<Segment> read_segments(const JsonField& segs, Read read) {
+  if (segs.size() == 0 || segs.size() > kMaxSegments)
+    segs.fail("a non-empty array of at most " + std::to_string(kMaxSegments) + " segments");
+  std::vector<Segment> v;
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const JsonField s = segs.at(k);
+    Segment seg = read(s, k);
+    if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
+    if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
+      s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) + " (segments must be contiguous)",
+                      fmt(seg.t0));
+    v.push_back(std::move(seg));
+  }
+  return v;
+}
+
 // "rpy": roll, pitch, yaw (rad) about fixed x, y, z, as URDF writes them: R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d parse_rpy(const JsonField& f) {
   const Eigen::VectorXd a = f.vector(3);
@@ -123,23 +142,16 @@ std::shared_ptr<const OrientationPath> parse_orientation(const JsonField& o, dou
   const Eigen::Vector3d axis = o.at("axis").vector(3);
   if (std::abs(axis.norm() - 1.0) > 1e-9) o.at("axis").fail("a unit vector", "|axis| = " + fmt(axis.norm()));
   const JsonField segs = o.at("segments");
-  if (segs.size() == 0 || segs.size() > kMaxSegments)
-    segs.fail("a non-empty array of at most " + std::to_string(kMaxSegments) + " segments");
-  std::vector<OrientationPath::Segment> v;
-  for (std::size_t k = 0; k < segs.size(); ++k) {
-    const JsonField s = segs.at(k);
-    s.only_keys({"t0", "t1", "angle"});
-    OrientationPath::Segment seg{s.at("t0").number(), s.at("t1").number(), s.at("angle").numbers()};
-    if (seg.angle.size() > kMaxCoefficients)
-      s.at("angle").fail("at most " + std::to_string(kMaxCoefficients) + " coefficients",
-                         std::to_string(seg.angle.size()) + " coefficients");
-    if (k == 0 && std::abs(seg.t0) > kTimeTolerance) s.at("t0").fail("0 (the start of the problem)", fmt(seg.t0));
-    if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
-    if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
-      s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) + " (segments must be contiguous)",
-                      fmt(seg.t0));
-    v.push_back(std::move(seg));
-  }
+  std::vector<OrientationPath::Segment> v =
+      read_segments<OrientationPath::Segment>(segs, [](const JsonField& s, std::size_t k) {
+        s.only_keys({"t0", "t1", "angle"});
+        OrientationPath::Segment seg{s.at("t0").number(), s.at("t1").number(), s.at("angle").numbers()};
+        if (seg.angle.size() > kMaxCoefficients)
+          s.at("angle").fail("at most " + std::to_string(kMaxCoefficients) + " coefficients",
+                             std::to_string(seg.angle.size()) + " coefficients");
+        if (k == 0 && std::abs(seg.t0) > kTimeTolerance) s.at("t0").fail("0 (the start of the problem)", fmt(seg.t0));
+        return seg;
+      });
   if (v.back().t1 < duration - kTimeTolerance)
     segs.at(v.size() - 1).at("t1").fail("the duration " + fmt(duration) + " or later", fmt(v.back().t1));
   // Angle and rate continuous at each join (the angular acceleration may jump).
@@ -179,29 +191,22 @@ std::shared_ptr<const Path> parse_path(const JsonField& p, double duration, int 
   if (type == "piecewise-polynomial") {
     p.only_keys({"type", "segments", "note"});
     const JsonField segs = p.at("segments");
-    if (segs.size() == 0 || segs.size() > kMaxSegments)
-      segs.fail("a non-empty array of at most " + std::to_string(kMaxSegments) + " segments");
-    std::vector<PiecewisePolynomialPath::Segment> v;
-    for (std::size_t k = 0; k < segs.size(); ++k) {
-      const JsonField s = segs.at(k);
-      if (dim == 2)
-        s.only_keys({"t0", "t1", "x", "y"});
-      else
-        s.only_keys({"t0", "t1", "x", "y", "z"});
-      PiecewisePolynomialPath::Segment seg{
-          s.at("t0").number(), s.at("t1").number(), s.at("x").numbers(), s.at("y").numbers(), {}};
-      if (dim == 3) seg.z = s.at("z").numbers();
-      for (const char* axis : {"x", "y", "z"})
-        if (s.has(axis) && s.at(axis).size() > kMaxCoefficients)
-          s.at(axis).fail("at most " + std::to_string(kMaxCoefficients) + " coefficients (degree " +
-                              std::to_string(kMaxCoefficients - 1) + ")",
-                          std::to_string(s.at(axis).size()) + " coefficients");
-      if (!(seg.t1 > seg.t0)) s.at("t1").fail("a time after t0 = " + fmt(seg.t0), fmt(seg.t1));
-      if (k > 0 && std::abs(seg.t0 - v.back().t1) > kTimeTolerance)
-        s.at("t0").fail("the previous segment's end t1 = " + fmt(v.back().t1) + " (segments must be contiguous)",
-                        fmt(seg.t0));
-      v.push_back(std::move(seg));
-    }
+    std::vector<PiecewisePolynomialPath::Segment> v =
+        read_segments<PiecewisePolynomialPath::Segment>(segs, [dim](const JsonField& s, std::size_t) {
+          if (dim == 2)
+            s.only_keys({"t0", "t1", "x", "y"});
+          else
+            s.only_keys({"t0", "t1", "x", "y", "z"});
+          PiecewisePolynomialPath::Segment seg{
+              s.at("t0").number(), s.at("t1").number(), s.at("x").numbers(), s.at("y").numbers(), {}};
+          if (dim == 3) seg.z = s.at("z").numbers();
+          for (const char* axis : {"x", "y", "z"})
+            if (s.has(axis) && s.at(axis).size() > kMaxCoefficients)
+              s.at(axis).fail("at most " + std::to_string(kMaxCoefficients) + " coefficients (degree " +
+                                  std::to_string(kMaxCoefficients - 1) + ")",
+                              std::to_string(s.at(axis).size()) + " coefficients");
+          return seg;
+        });
     // Position and velocity must be continuous at each join; acceleration may jump.
     for (std::size_t k = 1; k < v.size(); ++k) {
       const PiecewisePolynomialPath one({v[k - 1]}), two({v[k]});
