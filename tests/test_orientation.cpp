@@ -15,17 +15,14 @@
 #include "problems/io/problem_file.hpp"
 #include "problems/path/orientation.hpp"
 #include "random_states.hpp"
+#include "tip_differences.hpp"
 #include "solvers/stage.hpp"
 
 namespace rrb {
 namespace {
 
-// The angular velocity w with R_dot = [w]x R, from rotations a step apart: the rotation vector of
-// R(t + h) R(t - h)^T over 2h.
-Eigen::Vector3d rate_between(const Eigen::Matrix3d& before, const Eigen::Matrix3d& after, double two_h) {
-  const Eigen::AngleAxisd d(Eigen::Matrix3d(after * before.transpose()));
-  return d.axis() * d.angle() / two_h;
-}
+using testing::rate_between;
+using testing::tip_difference;
 
 OrientationPath tilting_path() {
   const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
@@ -107,16 +104,8 @@ TEST(PoseStage, AngularRowsFromTheModel) {
     const StageData& s = states.next();
     ASSERT_EQ(s.J.rows(), 6);
     const double h = 1e-6;
-    for (int j = 0; j < p.robot.dof(); ++j) {
-      VectorXd qp = s.q, qm = s.q;
-      qp[j] += h;
-      qm[j] -= h;
-      PointVector x;
-      Eigen::Matrix3d Rp, Rm;
-      tip_point(p.robot, qp, ws, x, &Rp);
-      tip_point(p.robot, qm, ws, x, &Rm);
-      EXPECT_LT((s.J.col(j).tail(3) - rate_between(Rm, Rp, 2 * h)).norm(), 1e-7) << "column " << j;
-    }
+    for (int j = 0; j < p.robot.dof(); ++j)
+      EXPECT_LT((s.J.col(j).tail(3) - tip_difference(p.robot, s.q, j, h, ws).angular).norm(), 1e-7) << "column " << j;
     const VectorXd q = s.q, qd = s.qd;
     const double e = 1e-6;
     evaluate_stage(p, s.t, s.piece, q + e * qd, qd, ws, other);

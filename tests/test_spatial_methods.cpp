@@ -10,6 +10,7 @@
 
 #include "problems/io/problem_file.hpp"
 #include "random_states.hpp"
+#include "tip_differences.hpp"
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
 
@@ -61,15 +62,9 @@ TEST(SpatialStage, PositionTaskRowsFromTheModel) {
       const StageData& s = states.next();
       ASSERT_EQ(s.J.rows(), 3);
       const double h = 1e-6;
-      for (int j = 0; j < p.robot.dof(); ++j) {
-        VectorXd qp = s.q, qm = s.q;
-        qp[j] += h;
-        qm[j] -= h;
-        PointVector xp, xm;
-        tip_point(p.robot, qp, ws, xp);
-        tip_point(p.robot, qm, ws, xm);
-        EXPECT_LT((s.J.col(j) - (xp - xm) / (2 * h)).norm(), 1e-7) << name << " column " << j;
-      }
+      for (int j = 0; j < p.robot.dof(); ++j)
+        EXPECT_LT((s.J.col(j) - testing::tip_difference(p.robot, s.q, j, h, ws).point).norm(), 1e-7)
+            << name << " column " << j;
       const PathPoint des = p.path->eval(s.t, s.piece);
       EXPECT_LT((s.b - (des.xdd - s.Jdqd)).norm(), 1e-14 * (1.0 + s.b.norm()));
     }
