@@ -9,17 +9,15 @@
 #include <iostream>
 #include <string>
 
-#include "lp_certificate.hpp"
 #include "problems/io/generate.hpp"
 #include "random_states.hpp"
+#include "solvers/kernels/lp_certificate.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
 namespace rrb {
 namespace {
 
-using rrb::testing::Certificate;
-using rrb::testing::duality_certificate;
 using rrb::testing::peak;
 using rrb::testing::RandomStates;
 
@@ -52,7 +50,7 @@ TEST(LpColdStart, DualVertexReachesTheFeasibleStartsOptimumInFewerPivots) {
       // Both are certified to 1e-10 below (M's condition grows with n on these chains, ~1e6 at 32).
       EXPECT_LT(rel, 2e-10) << what << ": dual vertex " << t_dual << ", feasible start " << t_feasible;
       worst_t = std::max(worst_t, rel);
-      if (const Certificate c = duality_certificate(p, s, qd); c.generic) {
+      if (const LpCertificate c = lp_duality_certificate(p.robot, s, qd); c.generic) {
         ++certified;
         EXPECT_GE(c.min_mu, -1e-9) << what;
         const double gap = std::abs(t_dual - c.dual) / std::max(1.0, t_dual);

@@ -21,9 +21,9 @@
 #include "bench/run/rollout.hpp"
 #include "problems/io/generate.hpp"
 #include "problems/io/problem_file.hpp"
-#include "lp_certificate.hpp"
 #include "random_states.hpp"
 #include "solvers/backends/small_lp.hpp"
+#include "solvers/kernels/lp_certificate.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
@@ -80,8 +80,6 @@ int posix_memalign(void** p, std::size_t alignment, std::size_t size) noexcept {
 namespace rrb {
 namespace {
 
-using rrb::testing::Certificate;
-using rrb::testing::duality_certificate;
 using rrb::testing::peak;
 using rrb::testing::RandomStates;
 using rrb::testing::sigma_ratio;
@@ -228,6 +226,8 @@ TEST(LpInfLocal, DualityCertifiesTheOptimumUpToLongChains) {
   std::vector<Problem> problems;
   for (const char* name : kProblems) problems.push_back(load_catalogue_problem(name));
   for (int n : {16, 32}) problems.push_back(long_chain(n));
+  // The arms: m = 3 and 6 task rows, n + 1 - m active torque rows at a generic vertex.
+  for (const char* name : {"panda-line", "iiwa-line", "panda-pose-line"}) problems.push_back(load_catalogue_problem(name));
   for (const Problem& p : problems) {
     const int n = p.robot.dof();
     MadeMethod lp = make("lp-inf-local", p);
@@ -240,7 +240,7 @@ TEST(LpInfLocal, DualityCertifiesTheOptimumUpToLongChains) {
       const std::string what = "n = " + std::to_string(n) + " trial " + std::to_string(trial);
       const Evaluated e = evaluate(*lp.method, s);
       const double t = checked_peak(p, s, e, what);
-      const Certificate cert = duality_certificate(p, s, e.qdd);
+      const LpCertificate cert = lp_duality_certificate(p.robot, s, e.qdd);
       if (!cert.generic) continue;
       ++certified;
       // The multipliers sum to 1; at n = 32 (M's condition ~1e6) rounding leaves them ~1e-10 off.
@@ -249,9 +249,9 @@ TEST(LpInfLocal, DualityCertifiesTheOptimumUpToLongChains) {
       EXPECT_LT(rel(t, cert.dual), 1e-10) << what << ": peak " << t << ", dual " << cert.dual;
       worst = std::max(worst, rel(t, cert.dual));
     }
-    EXPECT_GE(certified, kStates * 3 / 4) << "n = " << n;
+    EXPECT_GE(certified, kStates * 3 / 4) << "n = " << n << ", m = " << p.task_dim();
     const double pivots = static_cast<double>(counter(*lp.method, "iterations")) / kStates;
-    std::cout << "n = " << n << ": " << certified << " of " << kStates
+    std::cout << "n = " << n << ", m = " << p.task_dim() << ": " << certified << " of " << kStates
               << " states certified, worst |peak - dual| / max(1, t) = " << format_number(worst)
               << ", least multiplier " << format_number(worst_mu) << ", " << pivots << " pivots a solve\n";
   }
@@ -735,7 +735,7 @@ TEST(LpInfLocal, DualSimplexFromAnInfeasibleWarmBasisReachesTheColdOptimum) {
         if (n <= 16) {
           EXPECT_LT((ew.qdd - ec.qdd).norm(), 1e-9 * (1 + ec.qdd.norm())) << what;
         }
-        if (const Certificate cert = duality_certificate(p, s, ew.qdd); cert.generic) {
+        if (const LpCertificate cert = lp_duality_certificate(p.robot, s, ew.qdd); cert.generic) {
           EXPECT_GE(cert.min_mu, -1e-9) << what;
           EXPECT_LT(rel(tw, cert.dual), 1e-10) << what;
           ++certified;
