@@ -24,7 +24,11 @@
 // feasibility. Before anything is timed, every solver solves every state it will be timed on, in
 // the mode it will be timed in, and its optimum t is compared with lp-inf-local's, to kAgree
 // relative; a disagreement is printed with the state, and the solver is then left out of "best
-// peer" at that n (and marked), never dropped silently. Times are CPU time per solve, the median of
+// peer" at that n (and marked), never dropped silently. lp-inf-local's answer at every state timed
+// is checked by its LP-duality certificate (solvers/kernels/lp_certificate.hpp), which settles a
+// disagreement: a peer above a certified t stopped off the optimum. (GLPK's rational simplex,
+// glp_exact, would be a second arbiter, but tried over these states it had not finished after ten
+// minutes.) Times are CPU time per solve, the median of
 // kRepetitions runs; pivots per solve are counted along the same sequences (the solvers' own counts).
 #include "bench/micro/lp_peers.hpp"
 
@@ -44,6 +48,7 @@
 
 #include "bench/run/rollout.hpp"
 #include "problems/io/generate.hpp"
+#include "solvers/kernels/lp_certificate.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
@@ -170,6 +175,7 @@ class LpSolver final : public Solver {
     return t;
   }
   void restart() override { warm_.method->reset(p_); }
+  const VectorXd& last_qdd() const { return qdd_; }
   long pivots() const override {
     return warm_.method->counters()["iterations"].get<long>() + cold_.method->counters()["iterations"].get<long>();
   }
@@ -320,8 +326,17 @@ std::unique_ptr<Solver> make_solver(Kind k, const Problem& p) {
 struct Check {
   double worst_rel = 0.0;  // max over states of |t - t_lp| / max(|t|, |t_lp|)
   int disagreements = 0;   // states beyond kAgree (or failed)
-  double pivots = 0.0;     // per timed solve (the warm sequence's first, cold, solve excluded)
+  // A peer's disagreements at states where lp-inf-local's t is certified optimal and the peer's t
+  // is above it or missing: the peer stopped off the optimum. lp-inf-local's entry: the states
+  // whose t is certified, and the worst relative gap of the certificates.
+  int settled = 0;
+  double worst_gap = 0.0;
+  double pivots = 0.0;  // per timed solve (the warm sequence's first, cold, solve excluded)
 };
+// lp-inf-local's t at a state is certified optimal when its LP-duality certificate
+// (solvers/kernels/lp_certificate.hpp) is dual feasible and its lower bound meets the peak.
+constexpr double kCertified = 1e-10;  // relative gap between the peak and the dual bound
+double relative_difference(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), std::abs(b)); }
 std::map<std::string, Check>& checks() {
   static std::map<std::string, Check> c;
   return c;
@@ -348,6 +363,7 @@ void check_case(int n) {
     const bool warm = mode != Mode::cold;
     const std::size_t from = warm ? 1 : 0;  // the timed states
     std::vector<double> ref;
+    std::vector<bool> certified(states.size(), false);
     for (const auto& [kind, name] : kSolvers) {
       std::unique_ptr<Solver> s = make_solver(kind, c.p);
       std::vector<double> t(states.size(), std::nan(""));
@@ -356,8 +372,18 @@ void check_case(int n) {
         t[0] = s->solve(states[0], true);
       }
       const long before = s->pivots();
-      for (std::size_t k = from; k < states.size(); ++k) t[k] = s->solve(states[k], warm);
       Check& ck = checks()[bench_name(name, n, mode)];
+      for (std::size_t k = from; k < states.size(); ++k) {
+        t[k] = s->solve(states[k], warm);
+        if (kind != Kind::lp || !std::isfinite(t[k])) continue;
+        const LpCertificate cert =
+            lp_duality_certificate(c.p.robot, states[k], static_cast<const LpSolver&>(*s).last_qdd());
+        if (!cert.generic || !(cert.min_mu >= -1e-9)) continue;
+        const double gap = relative_difference(cert.peak, cert.dual);
+        ck.worst_gap = std::max(ck.worst_gap, gap);
+        certified[k] = gap <= kCertified;
+        if (certified[k]) ++ck.settled;
+      }
       ck.pivots = static_cast<double>(s->pivots() - before) / static_cast<double>(states.size() - from);
       if (kind == Kind::lp) {
         ref = t;
@@ -369,11 +395,14 @@ void check_case(int n) {
         continue;
       }
       for (std::size_t k = from; k < t.size(); ++k) {
-        const double r = std::abs(t[k] - ref[k]) / std::max(std::abs(t[k]), std::abs(ref[k]));
+        const double r = relative_difference(t[k], ref[k]);
         if (!(r <= kAgree)) {
           ++ck.disagreements;
-          std::printf("lp peers: n = %d %s state %zu: %s t = %.17g, lp-inf-local t = %.17g (rel %.3g)\n", n,
-                      mode_name.c_str(), k, name.c_str(), t[k], ref[k], r);
+          if (certified[k] && !(t[k] < ref[k])) ++ck.settled;
+          std::printf(
+              "lp peers: n = %d %s state %zu: %s t = %.17g, lp-inf-local t = %.17g (rel %.3g, %s)\n", n,
+              mode_name.c_str(), k, name.c_str(), t[k], ref[k], r,
+              certified[k] ? "lp-inf-local's t certified optimal" : "lp-inf-local's t not certified");
         }
         if (std::isfinite(r)) ck.worst_rel = std::max(ck.worst_rel, r);
       }
@@ -457,9 +486,17 @@ void print_summary() {
       "  is not counted as best unless no peer agreed). Goals: cold ratio <= 0.3, warm ratios <= 0.2,\n"
       "  lp-inf-local's warm pivots <= 0.3 a solve along a rollout at n = 7.\n",
       kColdStates, kWarmNodes - 1, kWarmNodes, kAgree);
-  std::printf("  %3s %8s %12s %12s %12s %6s %9s %9s  %s\n", "n", "mode", "lp-inf-local", "best peer", "(which)",
-              "ratio", "lp pivots", "peer piv", "worst rel. difference in t of each peer");
+  std::printf(
+      "  \"certified\": the states at which lp-inf-local's t is proved optimal by LP duality (its dual bound\n"
+      "  within %.0e of it), of those timed, and the worst gap of a dual feasible certificate (a state with\n"
+      "  more active rows than a vertex needs has none). Each peer's entry: its worst relative difference from\n"
+      "  lp-inf-local, ! if beyond %.0e somewhere, then disagreements / those at a certified t with the\n"
+      "  peer above it or failed (the peer stopped off the optimum).\n",
+      kCertified, kAgree);
+  std::printf("  %3s %8s %12s %12s %12s %6s %9s %9s %16s  %s\n", "n", "mode", "lp-inf-local", "best peer", "(which)",
+              "ratio", "lp pivots", "peer piv", "certified", "each peer");
   bool cold_ok = true, warm_ok = true, agree = true;
+  int disagreements = 0, settled = 0, timed_states = 0, certified = 0;
   double pivots7 = std::nan("");
   for (int n : kSizes)
     for (const auto& [mode, mode_name] : kModes) {
@@ -480,8 +517,11 @@ void print_summary() {
         if (kind == Kind::lp) continue;
         const Check& ck = checks()[bench_name(name, n, mode)];
         char buf[96];
-        std::snprintf(buf, sizeof buf, " %s %.1e%s", name.c_str(), ck.worst_rel, ck.disagreements ? "!" : "");
+        std::snprintf(buf, sizeof buf, " %s %.1e%s %d/%d", name.c_str(), ck.worst_rel, ck.disagreements ? "!" : "",
+                      ck.disagreements, ck.settled);
         rels += buf;
+        disagreements += ck.disagreements;
+        settled += ck.settled;
         const double t = per_solve_us(name);
         if (t < best_any) {
           best_any = t;
@@ -504,17 +544,25 @@ void print_summary() {
         best_pivots = best_any_pivots;
       }
       if (lpc.disagreements) agree = false;
+      timed_states += static_cast<int>(solves);
+      certified += lpc.settled;
+      char cert[48];
+      std::snprintf(cert, sizeof cert, "%d/%zu %.0e", lpc.settled, solves, lpc.worst_gap);
       const double ratio = lp / best;
       const bool warm = mode != Mode::cold;
       if (!(ratio <= (warm ? 0.2 : 0.3))) (warm ? warm_ok : cold_ok) = false;
       if (n == 7 && mode == Mode::warm_lp) pivots7 = lpc.pivots;
-      std::printf("  %3d %8s %12.3f %12.3f %12s %6.3f %9.3f %9.3f %s\n", n, mode_name.c_str(), lp, best, who.c_str(),
-                  ratio, lpc.pivots, best_pivots, rels.c_str());
+      std::printf("  %3d %8s %12.3f %12.3f %12s %6.3f %9.3f %9.3f %16s %s\n", n, mode_name.c_str(), lp, best,
+                  who.c_str(), ratio, lpc.pivots, best_pivots, cert, rels.c_str());
     }
   std::printf(
       "  goals: cold <= 0.3x %s, warm <= 0.2x %s, warm-lp pivots a solve at n = 7: %.3f <= 0.3 %s; agreement %s\n",
       cold_ok ? "met" : "MISSED", warm_ok ? "met" : "MISSED", pivots7, pivots7 <= 0.3 ? "met" : "MISSED",
       agree ? "at every state" : "FAILED (see above)");
+  std::printf(
+      "  lp-inf-local's t certified optimal at %d of %d states timed; of the peers' %d disagreements with it, %d are\n"
+      "  at a certified t with the peer above it or failed\n",
+      certified, timed_states, disagreements, settled);
 }
 
 }  // namespace rrb::lp_peers
