@@ -463,8 +463,9 @@ TEST(StepAllocations, ExclusionsAreRegisteredLocalMethods) {
 }
 
 // The allocation-free pieces that replaced Eigen calls in the methods give what Eigen gives:
-// LuRcond (TMA's eq. 7 condition estimate) against PartialPivLU::rcond(), qr_least_squares
-// (weighted-pinv's solve) against CompleteOrthogonalDecomposition::solve(), on random matrices.
+// LuRcond (TMA's eq. 7 condition estimate) against PartialPivLU::rcond(), PivotedQR (the least
+// squares of weighted-pinv and of the Hollerbach-Suh torque methods) against
+// CompleteOrthogonalDecomposition::solve() and ColPivHouseholderQR's rank, on random matrices.
 TEST(AllocationFreeLinearAlgebra, MatchesEigen) {
   std::mt19937 rng(7);
   std::normal_distribution<double> g;
@@ -478,15 +479,45 @@ TEST(AllocationFreeLinearAlgebra, MatchesEigen) {
       const double mine = rc.estimate(lu, A.cwiseAbs().colwise().sum().maxCoeff()), eigen = lu.rcond();
       EXPECT_NEAR(mine, eigen, 1e-13 * eigen) << "n = " << n << ", trial " << trial;
 
-      Eigen::MatrixXd B(n + 1, n);
-      for (Eigen::Index k = 0; k < B.size(); ++k) B.data()[k] = g(rng);
-      Eigen::VectorXd b(n + 1), x(n), work(n + 1);
-      for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = g(rng);
-      const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(B);
-      ASSERT_EQ(qr.rank(), n);
-      qr_least_squares(qr, b, work, x);
-      const Eigen::VectorXd ref = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(B).solve(b);
-      EXPECT_LT((x - ref).norm(), 1e-12 * (1.0 + ref.norm())) << "n = " << n << ", trial " << trial;
+      for (int extra : {0, 1, 3}) {  // square and tall
+        Eigen::MatrixXd B(n + extra, n);
+        for (Eigen::Index k = 0; k < B.size(); ++k) B.data()[k] = g(rng);
+        if (trial % 3 == 1) B.col(n - 1) *= 1e-5;  // badly scaled columns
+        Eigen::VectorXd b(n + extra), x(n), work(n + extra);
+        for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = g(rng);
+        PivotedQR qr(n + extra, n);
+        qr.compute(B);
+        ASSERT_EQ(qr.rank(1e-12), n);
+        for (int k = 1; k < n; ++k) EXPECT_LE(qr.abs_diagonal(k), (1.0 + 1e-14) * qr.abs_diagonal(k - 1)) << "pivots must not grow";
+        qr.least_squares(b, work, x);
+        const Eigen::VectorXd ref = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(B).solve(b);
+        EXPECT_LT((x - ref).norm(), 1e-12 * (1.0 + ref.norm())) << "n = " << n << ", trial " << trial;
+        // Q is orthogonal: Q^T Q b = b, and its last columns are orthonormal and orthogonal to B.
+        work = b;
+        qr.apply_qt(work);
+        qr.apply_q(work);
+        EXPECT_LT((work - b).norm(), 1e-13 * b.norm());
+        if (extra > 0) {
+          Eigen::MatrixXd Z(n + extra, extra);
+          qr.complement_basis(Z);
+          EXPECT_LT((Z.transpose() * Z - Eigen::MatrixXd::Identity(extra, extra)).norm(), 1e-14);
+          EXPECT_LT((B.transpose() * Z).norm(), 1e-13 * B.norm());
+        }
+      }
+
+      // The rank at a threshold, as ColPivHouseholderQR counts it, of a matrix of rank n - 1.
+      if (n > 1) {
+        Eigen::MatrixXd C(n + 2, n);
+        for (Eigen::Index k = 0; k < C.size(); ++k) C.data()[k] = g(rng);
+        C.col(trial % n) = C.col((trial + 1) % n) * 0.5 - C.col((trial + 2) % n) * (n > 2 ? 2.0 : 0.0);
+        PivotedQR qr(n + 2, n);
+        qr.compute(C);
+        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> eigen_qr(C);
+        eigen_qr.setThreshold(1e-9);
+        EXPECT_EQ(qr.rank(1e-9), eigen_qr.rank()) << "n = " << n << ", trial " << trial;
+        EXPECT_EQ(qr.rank(1e-9), n - 1) << "n = " << n << ", trial " << trial;
+        EXPECT_LT(qr.diagonal_ratio(), 1e-12);
+      }
     }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <Eigen/SVD>
 
@@ -44,15 +45,110 @@ void TaskLQ::min_norm_solve(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::R
   x.noalias() = qt_ * y_;
 }
 
-void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& b,
-                      Eigen::Ref<Eigen::VectorXd> work, Eigen::Ref<Eigen::VectorXd> x) {
+void PivotedQR::resize(int rows, int cols) {
+  qr_.resize(rows, cols);
+  tau_.resize(cols);
+  perm_.resize(cols);
+}
+
+void PivotedQR::compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  qr_ = A;
+  const Eigen::Index rows = qr_.rows(), cols = qr_.cols();
+  for (Eigen::Index k = 0; k < cols; ++k) perm_[k] = static_cast<int>(k);
+  for (Eigen::Index k = 0; k < cols; ++k) {
+    const Eigen::Index below = rows - k - 1;
+    // Pivot: the remaining column whose part in rows k.. has the largest norm (the first on a tie).
+    Eigen::Index p = k;
+    double best = qr_.col(k).tail(rows - k).squaredNorm();
+    for (Eigen::Index j = k + 1; j < cols; ++j) {
+      const double nj = qr_.col(j).tail(rows - k).squaredNorm();
+      if (nj > best) {
+        best = nj;
+        p = j;
+      }
+    }
+    if (p != k) {
+      qr_.col(k).swap(qr_.col(p));
+      std::swap(perm_[k], perm_[p]);
+    }
+    // The reflector that maps the column's part x (rows k..) to beta e_0, as Eigen's
+    // makeHouseholder: beta = -sign(x_0) |x|, v = x / (x_0 - beta) with v_0 = 1, tau = (beta - x_0) / beta.
+    auto x = qr_.col(k).tail(rows - k);
+    const double x0 = x[0];
+    const double tail_sq = x.tail(below).squaredNorm();
+    if (tail_sq <= std::numeric_limits<double>::min()) {  // already triangular in this column: H_k = I
+      tau_[k] = 0.0;
+      x.tail(below).setZero();
+      continue;
+    }
+    double beta = std::sqrt(x0 * x0 + tail_sq);
+    if (x0 >= 0.0) beta = -beta;
+    x.tail(below) /= x0 - beta;
+    x[0] = beta;
+    const double tau = (beta - x0) / beta;
+    tau_[k] = tau;
+    // H_k on the remaining columns.
+    const auto v = qr_.col(k).tail(below);
+    for (Eigen::Index j = k + 1; j < cols; ++j) {
+      auto c = qr_.col(j).tail(rows - k);
+      const double dot = tau * (c[0] + v.dot(c.tail(below)));
+      c[0] -= dot;
+      c.tail(below) -= dot * v;
+    }
+  }
+}
+
+Eigen::Index PivotedQR::rank(double threshold) const {
+  const Eigen::Index cols = qr_.cols();
+  if (cols == 0) return 0;
+  const double floor = threshold * abs_diagonal(0);
+  Eigen::Index r = 0;
+  for (Eigen::Index k = 0; k < cols; ++k)
+    if (abs_diagonal(k) > floor) ++r;
+  return r;
+}
+
+double PivotedQR::diagonal_ratio() const {
+  const Eigen::Index cols = qr_.cols();
+  if (cols == 0) return 1.0;
+  const double first = abs_diagonal(0);
+  return first > 0.0 ? abs_diagonal(cols - 1) / first : 0.0;
+}
+
+void PivotedQR::apply_reflector(Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x) const {
+  const double tau = tau_[k];
+  if (tau == 0.0) return;
+  const Eigen::Index below = qr_.rows() - k - 1;
+  const auto v = qr_.col(k).tail(below);
+  const double dot = tau * (x[k] + v.dot(x.tail(below)));
+  x[k] -= dot;
+  x.tail(below) -= dot * v;
+}
+
+void PivotedQR::apply_qt(Eigen::Ref<Eigen::VectorXd> x) const {
+  for (Eigen::Index k = 0; k < qr_.cols(); ++k) apply_reflector(k, x);  // H_(cols-1) ... H_0 x
+}
+
+void PivotedQR::apply_q(Eigen::Ref<Eigen::VectorXd> x) const {
+  for (Eigen::Index k = qr_.cols(); k-- > 0;) apply_reflector(k, x);  // H_0 ... H_(cols-1) x
+}
+
+void PivotedQR::complement_basis(Eigen::Ref<Eigen::MatrixXd> Z) const {
+  const Eigen::Index cols = qr_.cols();
+  for (Eigen::Index j = 0; j < Z.cols(); ++j) {
+    Z.col(j).setUnit(cols + j);  // column cols + j of Q is Q e_(cols+j)
+    apply_q(Z.col(j));
+  }
+}
+
+void PivotedQR::least_squares(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> work,
+                              Eigen::Ref<Eigen::VectorXd> x) const {
   // A P = Q R: R (P^T x) = (Q^T b)_head.
-  const Eigen::Index n = qr.cols();
+  const Eigen::Index cols = qr_.cols();
   work = b;
-  for (Eigen::Index k = 0; k < n; ++k) apply_reflector(qr, k, work);  // Q^T b = H_(n-1) ... H_0 b
-  qr.matrixR().topLeftCorner(n, n).triangularView<Eigen::Upper>().solveInPlace(work.head(n));
-  const auto& perm = qr.colsPermutation().indices();
-  for (Eigen::Index i = 0; i < n; ++i) x[perm[i]] = work[i];
+  apply_qt(work);
+  qr_.topLeftCorner(cols, cols).triangularView<Eigen::Upper>().solveInPlace(work.head(cols));
+  for (Eigen::Index i = 0; i < cols; ++i) x[perm_[i]] = work[i];
 }
 
 void LuRcond::resize(int n) {

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
-#include <Eigen/QR>
+#include <cmath>
 
 namespace rrb {
 
@@ -35,26 +35,47 @@ class TaskLQ {
   mutable Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> y_;
 };
 
-// x <- H_k x for the k-th Householder reflector of an Eigen QR (HouseholderQR, ColPivHouseholderQR):
-// H_k = I - tau_k v v^T, v = [1; the part of column k of matrixQR() below the diagonal]. Q is
-// H_0 H_1 ... and Q^T the reverse product. Written out because Eigen 3.4's applyOnTheLeft on a
-// vector allocates a temporary per reflector; this touches only x.
-template <class QR>
-void apply_reflector(const QR& qr, Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x) {
-  const auto& packed = qr.matrixQR();
-  const Eigen::Index below = packed.rows() - k - 1;
-  const auto essential = packed.col(k).tail(below);
-  const double tau = qr.hCoeffs()[k];
-  const double dot = x[k] + essential.dot(x.tail(below));
-  x[k] -= tau * dot;
-  x.tail(below) -= (tau * dot) * essential;
-}
+// Householder QR with column pivoting of a small dense A (rows >= cols), A P = Q R, written out on
+// buffers sized by resize(): Eigen 3.4's ColPivHouseholderQR costs several times the arithmetic at
+// the sizes of a control step (a 7 x 4 or 9 x 7 matrix), and its applyOnTheLeft on a vector
+// allocates a temporary per reflector. The pivot is the remaining column of largest norm, its norm
+// recomputed at every step rather than downdated (the columns are few and short, and recomputing
+// has none of the downdate's cancellation), so |R_00| >= |R_11| >= ... and the diagonal reveals
+// the rank as the usual pivoted QR's does. Q = H_0 H_1 ... H_(cols-1), H_k = I - tau_k v_k v_k^T
+// with v_k = [0 (k entries); 1; the part of column k of the packed factor below the diagonal].
+class PivotedQR {
+ public:
+  PivotedQR() = default;
+  PivotedQR(int rows, int cols) { resize(rows, cols); }
+  void resize(int rows, int cols);
+  void compute(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
-// Least-squares solution x (cols) of A x ~= b from the column-pivoted QR of A, which must have
-// full column rank (qr.rank() == cols): what qr.solve(b) gives, without its temporaries. `work`
-// (rows) is overwritten.
-void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& b,
-                      Eigen::Ref<Eigen::VectorXd> work, Eigen::Ref<Eigen::VectorXd> x);
+  // |R_kk|: non-increasing in k.
+  double abs_diagonal(Eigen::Index k) const { return std::abs(qr_(k, k)); }
+  // The number of |R_kk| above threshold * |R_00| (Eigen's ColPivHouseholderQR::rank() with that
+  // threshold).
+  Eigen::Index rank(double threshold) const;
+  // |R_last| / |R_first| (0 for a zero matrix): a rank check, not a condition number.
+  double diagonal_ratio() const;
+
+  // x <- Q^T x (x has rows entries).
+  void apply_qt(Eigen::Ref<Eigen::VectorXd> x) const;
+  // x <- Q x.
+  void apply_q(Eigen::Ref<Eigen::VectorXd> x) const;
+  // The last rows - cols columns of Q (rows x (rows - cols)): an orthonormal basis of the orthogonal
+  // complement of A's column space when A has full column rank.
+  void complement_basis(Eigen::Ref<Eigen::MatrixXd> Z) const;
+  // The least-squares solution x (cols) of A x ~= b; A must have full column rank. `work` (rows) is
+  // overwritten.
+  void least_squares(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> work,
+                     Eigen::Ref<Eigen::VectorXd> x) const;
+
+ private:
+  void apply_reflector(Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x) const;  // x <- H_k x
+  Eigen::MatrixXd qr_;                    // rows x cols: R on and above the diagonal, the v_k below
+  Eigen::VectorXd tau_;                   // cols
+  Eigen::VectorXi perm_;                  // cols: column k of A P is column perm_[k] of A
+};
 
 // Reciprocal condition estimate 1 / (|A|_1 |A^-1|_1) of a square A from its PartialPivLU: the
 // algorithm of Eigen's PartialPivLU::rcond() (Hager and Higham, at most 10 solves; Eigen 3.4,

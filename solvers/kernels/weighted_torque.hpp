@@ -4,14 +4,15 @@
 //     minimise |W (M q_ddot + h - c)|^2   subject to   J q_ddot = b,
 //
 // W = diag(w) with w > 0 and c an offset, both n-vectors. Solved by the null-space method: a
-// particular solution q_p = J^+ b, an orthonormal basis Z (n x (n-2)) of the null space of J, and
+// particular solution q_p = J^+ b, an orthonormal basis Z (n x (n-m)) of the null space of J, and
 // the unconstrained least squares (W M Z) y = -W (M q_p + h - c), q_ddot = q_p + Z y. Nothing is
 // squared: the conditioning is that of J and of W M Z, not of the KKT matrix with M^T W^2 M.
+// J is factorised once (TaskLQ: q_p, the rank of J and an orthonormal basis Q^T of its row space);
+// Z is the orthogonal complement of Q^T, from a Householder QR of that n x m matrix.
 // Every buffer is sized by resize(n, m); solve() does not allocate on the heap afterwards.
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/stage.hpp"
@@ -33,17 +34,16 @@ class WeightedTorqueSolver {
                    Ref<VectorXd> qdd);
 
  private:
-  int m_ = 0;                                  // task rows
-  int d_ = 0;                                  // redundancy n - m (0 for n <= m)
-  TaskLQ lq_;                                  // J = L Q, for q_p = J^+ b and the rank of J
-  MatrixXd Jt_;                                // n x m, J^T
-  Eigen::HouseholderQR<MatrixXd> qr_jt_;       // J^T = Q R; Q's last n-m columns span null(J)
-  MatrixXd Z_;                                 // n x (n-m), orthonormal null-space basis
-  MatrixXd A_;                                 // n x (n-m), W M Z
-  Eigen::ColPivHouseholderQR<MatrixXd> qr_a_;  // W M Z P = Q R, rank-revealing
-  VectorXd qp_;                                // n, J^+ b
-  VectorXd r_;                                 // n, -W (M q_p + h - c), then Q^T of it
-  VectorXd y_;                                 // n-m, null-space coordinates
+  int d_ = 0;         // redundancy n - m (0 for n <= m)
+  TaskLQ lq_;         // J = L Q, for q_p = J^+ b, the rank of J and Q^T
+  PivotedQR qr_q_;    // Q^T = Q' R' (n x m); Q''s last n-m columns span null(J)
+  MatrixXd Z_;        // n x (n-m), orthonormal null-space basis
+  MatrixXd A_;        // n x (n-m), W M Z
+  PivotedQR qr_a_;    // W M Z P = Q R, rank-revealing
+  VectorXd qp_;       // n, J^+ b
+  VectorXd r_;        // n, -W (M q_p + h - c)
+  VectorXd work_;     // n
+  VectorXd y_;        // n-m, null-space coordinates
 };
 
 }  // namespace rrb

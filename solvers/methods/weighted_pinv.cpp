@@ -2,7 +2,6 @@
 // load-distribution equations |tau'_1| = ... = |tau'_n|, made linear with the sign pattern of the
 // current torques, stacked under the path rows weighted by w, solved in the least-squares sense.
 // Neither the path nor the share is met exactly: small w shares better and tracks worse.
-#include <Eigen/QR>
 #include <cmath>
 
 #include "solvers/kernels/linalg.hpp"
@@ -37,12 +36,11 @@ class WeightedPinv final : public LocalMethod {
     sign_ = VectorXd::Zero(n);
     A_.resize(m + n - 1, n);
     rhs_.resize(m + n - 1);
-    L_.resize(n - 1, n);
+    u_.resize(n);
     qdd_.resize(n);
     tau_.resize(n);
     lq_.resize(n, p.task_dim());
-    qr_ = Eigen::ColPivHouseholderQR<MatrixXd>(m + n - 1, n);
-    qr_.setThreshold(options_.min_rcond);
+    qr_.resize(m + n - 1, n);
     work_.resize(m + n - 1);
     sign_changes_ = 0;
   }
@@ -82,24 +80,25 @@ class WeightedPinv final : public LocalMethod {
   StepResult solve(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) {
     const VectorXd &hi = robot_->tau_max(), &lo = robot_->tau_min();
     const Eigen::Index n = s.q.size();
-    // Load rows: s_i tau_i / lim_i - s_{i+1} tau_{i+1} / lim_{i+1} = 0 (alpha = 0), lim on the sign's side.
-    L_.setZero();
-    for (Eigen::Index i = 0; i + 1 < n; ++i) {
-      L_(i, i) = sign_[i] / (sign_[i] > 0 ? hi[i] : -lo[i]);
-      L_(i, i + 1) = -sign_[i + 1] / (sign_[i + 1] > 0 ? hi[i + 1] : -lo[i + 1]);
-    }
+    // Load rows: s_i tau_i / lim_i - s_{i+1} tau_{i+1} / lim_{i+1} = 0 (alpha = 0), lim on the sign's
+    // side. Row i of L is u_i e_i - u_(i+1) e_(i+1), u_i = s_i / lim_i, so L M and L h are formed
+    // from two rows of M and two entries of h each rather than by a dense (n-1) x n product.
+    for (Eigen::Index i = 0; i < n; ++i) u_[i] = sign_[i] / (sign_[i] > 0 ? hi[i] : -lo[i]);
     // [w J; L M] q_ddot ~= [w b; -L h]  (eq. 11, with B = I).
     A_.topRows(s.m) = options_.w * s.J;
-    A_.bottomRows(n - 1).noalias() = L_ * s.M;
     rhs_.head(s.m) = options_.w * s.b;
-    rhs_.tail(n - 1).noalias() = -L_ * s.h;
+    for (Eigen::Index i = 0; i + 1 < n; ++i) {
+      A_.row(s.m + i) = u_[i] * s.M.row(i) - u_[i + 1] * s.M.row(i + 1);
+      rhs_[s.m + i] = u_[i + 1] * s.h[i + 1] - u_[i] * s.h[i];
+    }
     // Full column rank is required, so the least-squares solution is that of the column-pivoted QR
     // (a complete orthogonal decomposition adds nothing at full rank).
     qr_.compute(A_);
-    if (qr_.rank() < n)
+    const Eigen::Index rank = qr_.rank(options_.min_rcond);
+    if (rank < n)
       return StepResult::failure(Status::singular,
-                                 "the stacked system [w J; L M] has rank " + std::to_string(qr_.rank()) + " < n");
-    qr_least_squares(qr_, rhs_, work_, qdd);
+                                 "the stacked system [w J; L M] has rank " + std::to_string(rank) + " < n");
+    qr_.least_squares(rhs_, work_, qdd);
     tau.noalias() = s.M * qdd;
     tau += s.h;
     return {};
@@ -108,10 +107,11 @@ class WeightedPinv final : public LocalMethod {
   Options options_;
   const Robot* robot_ = nullptr;
   VectorXd sign_;
-  MatrixXd A_, L_;
+  MatrixXd A_;
+  VectorXd u_;  // n, s_i / lim_i: the load rows' coefficients
   VectorXd rhs_, qdd_, tau_, work_;
   TaskLQ lq_;
-  Eigen::ColPivHouseholderQR<MatrixXd> qr_;
+  PivotedQR qr_;
   int sign_changes_ = 0;
 };
 
