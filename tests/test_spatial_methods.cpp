@@ -41,6 +41,34 @@ TEST(TaskLQ, MinimumNormSolutionAndConditionForEveryTaskSize) {
     }
 }
 
+// The condition of a 3-row task (a position task), which TaskLQ takes in closed form rather than
+// by an SVD: against the SVD of J as rows become nearly dependent, where the ratio's error is of
+// the order of eps absolute (eps / rcond relative, as the SVD's own), and at extreme scales, where
+// it must not underflow or overflow (the ratio does not depend on the scale of J).
+TEST(TaskLQ, ConditionOfThreeRowsNearDependenceAndAtExtremeScales) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g;
+  for (int n : {3, 4, 7, 32}) {
+    TaskLQ lq(n, 3);
+    for (int trial = 0; trial < 200; ++trial) {
+      MatrixXd J = MatrixXd::NullaryExpr(3, n, [&](Eigen::Index, Eigen::Index) { return g(rng); });
+      const double delta = std::pow(10.0, -(trial % 11));  // 1 .. 1e-10
+      J.row(trial % 3) = J.row((trial + 1) % 3) * g(rng) + J.row((trial + 2) % 3) * g(rng) + delta * J.row(trial % 3);
+      if (trial % 2) J.col(0) *= 1e3;  // and badly scaled columns
+      const Eigen::JacobiSVD<MatrixXd> svd(J);
+      const VectorXd& sv = svd.singularValues();
+      const double ref = sv[2] / sv[0];
+      EXPECT_NEAR(lq.factorise(J), ref, 1e-14) << "n = " << n << ", trial " << trial;
+      if (ref > 1e-3) {
+        for (double scale : {1e-150, 1e150}) {
+          const MatrixXd Js = scale * J;
+          EXPECT_NEAR(lq.factorise(Js), ref, 1e-13 * ref) << "scale " << scale << ", n = " << n << ", trial " << trial;
+        }
+      }
+    }
+  }
+}
+
 TEST(TaskLQ, DependentRowsAreSingular) {
   MatrixXd J(3, 5);
   J << 1, 2, 3, 4, 5, 0, 1, 0, 1, 0, 2, 5, 6, 9, 10;  // row 2 = 2 row 0 + row 1

@@ -5,9 +5,38 @@
 #include <limits>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 namespace rrb {
+namespace {
+
+// sigma_min / sigma_max of a 3 x 3 lower-triangular L without an iterative SVD (a JacobiSVD per
+// factorisation is most of a Panda stage's TaskLQ). The singular values of the cofactor matrix of L
+// (adj(L)^T = det(L) L^-T) are s2 s3, s1 s3 and s1 s2, so s3 / s1 = |det L| / (s1 * s1 s2), with s1
+// and s1 s2 the largest singular values of L and of its cofactor matrix: square roots of the largest
+// eigenvalues of two 3 x 3 Gram matrices (Eigen's closed form). Only largest eigenvalues are used,
+// which a Gram matrix determines to rounding relative to itself, and |det L| is a product of three
+// diagonal entries; the one cofactor with cancellation (b e - c d) errs by eps |L|^2, so s1 s2 and
+// the ratio err by about eps s1 / s2 <= eps / (s3 / s1) relative: the order of the SVD's own error
+// in s3, whereas the smallest eigenvalue of L^T L would square it. L is scaled to a largest entry of
+// 1 first so that neither det L nor the Gram matrices underflow or overflow.
+double sigma_ratio_lower_3x3(const TaskLQ::SmallMatrix& l0) {
+  const double scale = l0.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) return 0.0;
+  const Eigen::Matrix3d l = l0.topLeftCorner<3, 3>() / scale;
+  const double a = l(0, 0), b = l(1, 0), c = l(1, 1), d = l(2, 0), e = l(2, 1), f = l(2, 2);
+  Eigen::Matrix3d cof;
+  cof << c * f, -b * f, b * e - c * d, 0.0, a * f, -a * e, 0.0, 0.0, a * c;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(l.transpose() * l, Eigen::EigenvaluesOnly);
+  const double s1 = std::sqrt(eig.eigenvalues().maxCoeff());
+  eig.computeDirect(cof.transpose() * cof, Eigen::EigenvaluesOnly);
+  const double s12 = std::sqrt(eig.eigenvalues().maxCoeff());
+  return s1 > 0.0 && s12 > 0.0 ? (std::abs(a * c * f) / s12) / s1 : 0.0;
+}
+
+}  // namespace
 
 double TaskLQ::factorise(const Eigen::Ref<const Eigen::MatrixXd>& J) {
   const Eigen::Index m = J.rows();
@@ -34,6 +63,7 @@ double TaskLQ::factorise(const Eigen::Ref<const Eigen::MatrixXd>& J) {
     const double smax = std::sqrt(smax2);
     return (det / smax) / smax;
   }
+  if (m == 3) return sigma_ratio_lower_3x3(l_);
   const Eigen::JacobiSVD<SmallMatrix, Eigen::NoQRPreconditioner> svd(l_);
   const auto& sv = svd.singularValues();
   return sv[0] > 0.0 ? sv[m - 1] / sv[0] : 0.0;
