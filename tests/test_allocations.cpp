@@ -488,7 +488,8 @@ TEST(AllocationFreeLinearAlgebra, MatchesEigen) {
         PivotedQR qr(n + extra, n);
         qr.compute(B);
         ASSERT_EQ(qr.rank(1e-12), n);
-        for (int k = 1; k < n; ++k) EXPECT_LE(qr.abs_diagonal(k), (1.0 + 1e-14) * qr.abs_diagonal(k - 1)) << "pivots must not grow";
+        for (int k = 1; k < n; ++k)
+          EXPECT_LE(qr.abs_diagonal(k), (1.0 + 1e-14) * qr.abs_diagonal(k - 1)) << "pivots must not grow";
         qr.least_squares(b, work, x);
         const Eigen::VectorXd ref = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(B).solve(b);
         EXPECT_LT((x - ref).norm(), 1e-12 * (1.0 + ref.norm())) << "n = " << n << ", trial " << trial;

@@ -72,9 +72,9 @@ class PivotedQR {
 
  private:
   void apply_reflector(Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x) const;  // x <- H_k x
-  Eigen::MatrixXd qr_;                    // rows x cols: R on and above the diagonal, the v_k below
-  Eigen::VectorXd tau_;                   // cols
-  Eigen::VectorXi perm_;                  // cols: column k of A P is column perm_[k] of A
+  Eigen::MatrixXd qr_;    // rows x cols: R on and above the diagonal, the v_k below
+  Eigen::VectorXd tau_;   // cols
+  Eigen::VectorXi perm_;  // cols: column k of A P is column perm_[k] of A
 };
 
 // Reciprocal condition estimate 1 / (|A|_1 |A^-1|_1) of a square A from its PartialPivLU: the

@@ -34,16 +34,16 @@ class WeightedTorqueSolver {
                    Ref<VectorXd> qdd);
 
  private:
-  int d_ = 0;         // redundancy n - m (0 for n <= m)
-  TaskLQ lq_;         // J = L Q, for q_p = J^+ b, the rank of J and Q^T
-  PivotedQR qr_q_;    // Q^T = Q' R' (n x m); Q''s last n-m columns span null(J)
-  MatrixXd Z_;        // n x (n-m), orthonormal null-space basis
-  MatrixXd A_;        // n x (n-m), W M Z
-  PivotedQR qr_a_;    // W M Z P = Q R, rank-revealing
-  VectorXd qp_;       // n, J^+ b
-  VectorXd r_;        // n, -W (M q_p + h - c)
-  VectorXd work_;     // n
-  VectorXd y_;        // n-m, null-space coordinates
+  int d_ = 0;       // redundancy n - m (0 for n <= m)
+  TaskLQ lq_;       // J = L Q, for q_p = J^+ b, the rank of J and Q^T
+  PivotedQR qr_q_;  // Q^T = Q' R' (n x m); Q''s last n-m columns span null(J)
+  MatrixXd Z_;      // n x (n-m), orthonormal null-space basis
+  MatrixXd A_;      // n x (n-m), W M Z
+  PivotedQR qr_a_;  // W M Z P = Q R, rank-revealing
+  VectorXd qp_;     // n, J^+ b
+  VectorXd r_;      // n, -W (M q_p + h - c)
+  VectorXd work_;   // n
+  VectorXd y_;      // n-m, null-space coordinates
 };
 
 }  // namespace rrb
