@@ -3,10 +3,40 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 namespace rrb {
+namespace {
+
+// sigma_min / sigma_max of a 3 x 3 lower-triangular L without an iterative SVD (a JacobiSVD per
+// factorisation is most of a Panda stage's TaskLQ). The singular values of the cofactor matrix of L
+// (adj(L)^T = det(L) L^-T) are s2 s3, s1 s3 and s1 s2, so s3 / s1 = |det L| / (s1 * s1 s2), with s1
+// and s1 s2 the largest singular values of L and of its cofactor matrix: square roots of the largest
+// eigenvalues of two 3 x 3 Gram matrices (Eigen's closed form). Only largest eigenvalues are used,
+// which a Gram matrix determines to rounding relative to itself, and |det L| is a product of three
+// diagonal entries; the one cofactor with cancellation (b e - c d) errs by eps |L|^2, so s1 s2 and
+// the ratio err by about eps s1 / s2 <= eps / (s3 / s1) relative: the order of the SVD's own error
+// in s3, whereas the smallest eigenvalue of L^T L would square it. L is scaled to a largest entry of
+// 1 first so that neither det L nor the Gram matrices underflow or overflow.
+double sigma_ratio_lower_3x3(const TaskLQ::SmallMatrix& l0) {
+  const double scale = l0.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) return 0.0;
+  const Eigen::Matrix3d l = l0.topLeftCorner<3, 3>() / scale;
+  const double a = l(0, 0), b = l(1, 0), c = l(1, 1), d = l(2, 0), e = l(2, 1), f = l(2, 2);
+  Eigen::Matrix3d cof;
+  cof << c * f, -b * f, b * e - c * d, 0.0, a * f, -a * e, 0.0, 0.0, a * c;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(l.transpose() * l, Eigen::EigenvaluesOnly);
+  const double s1 = std::sqrt(eig.eigenvalues().maxCoeff());
+  eig.computeDirect(cof.transpose() * cof, Eigen::EigenvaluesOnly);
+  const double s12 = std::sqrt(eig.eigenvalues().maxCoeff());
+  return s1 > 0.0 && s12 > 0.0 ? (std::abs(a * c * f) / s12) / s1 : 0.0;
+}
+
+}  // namespace
 
 double TaskLQ::factorise(const Eigen::Ref<const Eigen::MatrixXd>& J) {
   const Eigen::Index m = J.rows();
@@ -33,6 +63,7 @@ double TaskLQ::factorise(const Eigen::Ref<const Eigen::MatrixXd>& J) {
     const double smax = std::sqrt(smax2);
     return (det / smax) / smax;
   }
+  if (m == 3) return sigma_ratio_lower_3x3(l_);
   const Eigen::JacobiSVD<SmallMatrix, Eigen::NoQRPreconditioner> svd(l_);
   const auto& sv = svd.singularValues();
   return sv[0] > 0.0 ? sv[m - 1] / sv[0] : 0.0;
@@ -44,15 +75,110 @@ void TaskLQ::min_norm_solve(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::R
   x.noalias() = qt_ * y_;
 }
 
-void qr_least_squares(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr, const Eigen::Ref<const Eigen::VectorXd>& b,
-                      Eigen::Ref<Eigen::VectorXd> work, Eigen::Ref<Eigen::VectorXd> x) {
+void PivotedQR::resize(int rows, int cols) {
+  qr_.resize(rows, cols);
+  tau_.resize(cols);
+  perm_.resize(cols);
+}
+
+void PivotedQR::compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  qr_ = A;
+  const Eigen::Index rows = qr_.rows(), cols = qr_.cols();
+  for (Eigen::Index k = 0; k < cols; ++k) perm_[k] = static_cast<int>(k);
+  for (Eigen::Index k = 0; k < cols; ++k) {
+    const Eigen::Index below = rows - k - 1;
+    // Pivot: the remaining column whose part in rows k.. has the largest norm (the first on a tie).
+    Eigen::Index p = k;
+    double best = qr_.col(k).tail(rows - k).squaredNorm();
+    for (Eigen::Index j = k + 1; j < cols; ++j) {
+      const double nj = qr_.col(j).tail(rows - k).squaredNorm();
+      if (nj > best) {
+        best = nj;
+        p = j;
+      }
+    }
+    if (p != k) {
+      qr_.col(k).swap(qr_.col(p));
+      std::swap(perm_[k], perm_[p]);
+    }
+    // The reflector that maps the column's part x (rows k..) to beta e_0, as Eigen's
+    // makeHouseholder: beta = -sign(x_0) |x|, v = x / (x_0 - beta) with v_0 = 1, tau = (beta - x_0) / beta.
+    auto x = qr_.col(k).tail(rows - k);
+    const double x0 = x[0];
+    const double tail_sq = x.tail(below).squaredNorm();
+    if (tail_sq <= std::numeric_limits<double>::min()) {  // already triangular in this column: H_k = I
+      tau_[k] = 0.0;
+      x.tail(below).setZero();
+      continue;
+    }
+    double beta = std::sqrt(x0 * x0 + tail_sq);
+    if (x0 >= 0.0) beta = -beta;
+    x.tail(below) /= x0 - beta;
+    x[0] = beta;
+    const double tau = (beta - x0) / beta;
+    tau_[k] = tau;
+    // H_k on the remaining columns.
+    const auto v = qr_.col(k).tail(below);
+    for (Eigen::Index j = k + 1; j < cols; ++j) {
+      auto c = qr_.col(j).tail(rows - k);
+      const double dot = tau * (c[0] + v.dot(c.tail(below)));
+      c[0] -= dot;
+      c.tail(below) -= dot * v;
+    }
+  }
+}
+
+Eigen::Index PivotedQR::rank(double threshold) const {
+  const Eigen::Index cols = qr_.cols();
+  if (cols == 0) return 0;
+  const double floor = threshold * abs_diagonal(0);
+  Eigen::Index r = 0;
+  for (Eigen::Index k = 0; k < cols; ++k)
+    if (abs_diagonal(k) > floor) ++r;
+  return r;
+}
+
+double PivotedQR::diagonal_ratio() const {
+  const Eigen::Index cols = qr_.cols();
+  if (cols == 0) return 1.0;
+  const double first = abs_diagonal(0);
+  return first > 0.0 ? abs_diagonal(cols - 1) / first : 0.0;
+}
+
+void PivotedQR::apply_reflector(Eigen::Index k, Eigen::Ref<Eigen::VectorXd> x) const {
+  const double tau = tau_[k];
+  if (tau == 0.0) return;
+  const Eigen::Index below = qr_.rows() - k - 1;
+  const auto v = qr_.col(k).tail(below);
+  const double dot = tau * (x[k] + v.dot(x.tail(below)));
+  x[k] -= dot;
+  x.tail(below) -= dot * v;
+}
+
+void PivotedQR::apply_qt(Eigen::Ref<Eigen::VectorXd> x) const {
+  for (Eigen::Index k = 0; k < qr_.cols(); ++k) apply_reflector(k, x);  // H_(cols-1) ... H_0 x
+}
+
+void PivotedQR::apply_q(Eigen::Ref<Eigen::VectorXd> x) const {
+  for (Eigen::Index k = qr_.cols(); k-- > 0;) apply_reflector(k, x);  // H_0 ... H_(cols-1) x
+}
+
+void PivotedQR::complement_basis(Eigen::Ref<Eigen::MatrixXd> Z) const {
+  const Eigen::Index cols = qr_.cols();
+  for (Eigen::Index j = 0; j < Z.cols(); ++j) {
+    Z.col(j).setUnit(cols + j);  // column cols + j of Q is Q e_(cols+j)
+    apply_q(Z.col(j));
+  }
+}
+
+void PivotedQR::least_squares(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> work,
+                              Eigen::Ref<Eigen::VectorXd> x) const {
   // A P = Q R: R (P^T x) = (Q^T b)_head.
-  const Eigen::Index n = qr.cols();
+  const Eigen::Index cols = qr_.cols();
   work = b;
-  for (Eigen::Index k = 0; k < n; ++k) apply_reflector(qr, k, work);  // Q^T b = H_(n-1) ... H_0 b
-  qr.matrixR().topLeftCorner(n, n).triangularView<Eigen::Upper>().solveInPlace(work.head(n));
-  const auto& perm = qr.colsPermutation().indices();
-  for (Eigen::Index i = 0; i < n; ++i) x[perm[i]] = work[i];
+  apply_qt(work);
+  qr_.topLeftCorner(cols, cols).triangularView<Eigen::Upper>().solveInPlace(work.head(cols));
+  for (Eigen::Index i = 0; i < cols; ++i) x[perm_[i]] = work[i];
 }
 
 void LuRcond::resize(int n) {
