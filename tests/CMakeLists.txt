@@ -28,6 +28,7 @@ rrb_add_test(test_lp_inf_local test_lp_inf_local.cpp)
 rrb_add_test(test_lp_cold_start test_lp_cold_start.cpp)
 rrb_add_test(test_inf_global test_inf_global.cpp)
 rrb_add_test(test_inf_global_spatial test_inf_global_spatial.cpp)
+rrb_add_test(test_inf_global_pose test_inf_global_pose.cpp)
 rrb_add_test(test_damping test_damping.cpp)
 rrb_add_test(test_optimum_gap test_optimum_gap.cpp)
 # The installed tree and an out-of-tree method (examples/custom-method).

@@ -62,7 +62,7 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
       dqd_(problem.robot.dof(), problem.robot.dof()),
       dqdd_(problem.robot.dof(), problem.robot.dof()),
       J_(problem.task_dim(), problem.robot.dof()),
-      tip_(problem.task_dim()),
+      tip_(problem.robot.point_dim()),
       jt_(problem.robot.dof()),
       djt_(problem.robot.dof(), problem.robot.dof()) {
   if (intervals < 0) throw std::invalid_argument("the number of intervals must be >= 0");
@@ -73,6 +73,8 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
   const int N = static_cast<int>(t_.size()) - 1;
   const int nseg = static_cast<int>(seg.size()) - 1;
   q_.resize(n_, N + 1);
+  // The desired point (and orientation) at every node; at a breakpoint both sides agree on them.
+  for (double t : t_) des_.push_back(problem.path->eval(t));
 
   auto h_of = [&](int s) { return (t_[seg[s + 1]] - t_[seg[s]]) / (seg[s + 1] - seg[s]); };
   auto central = [&](int k, double h) {
@@ -246,10 +248,8 @@ void Transcription::objective_gradient(const VectorXd& x, Ref<VectorXd> grad) co
 void Transcription::constraints(const VectorXd& x, Ref<VectorXd> g) const {
   fill_q(x, q_);
   const int N = intervals();
-  for (int k = 1; k <= N; ++k) {
-    model_->tip(q_.col(k), tip_);
-    g.segment(m_ * (k - 1), m_) = tip_ - p_->path->eval(t_[k]).x;
-  }
+  for (int k = 1; k <= N; ++k)
+    model_->residual(q_.col(k), des_[static_cast<std::size_t>(k)], g.segment(m_ * (k - 1), m_));
   VectorXd& jt = jt_;
   for (const Continuity& c : cont_) {
     apply(c.left, q_, qd_);
@@ -277,7 +277,7 @@ void Transcription::jacobian_values(const VectorXd& x, Ref<VectorXd> v) const {
   const int N = intervals();
   Eigen::Index idx = 0;
   for (int k = 1; k <= N; ++k) {
-    model_->jacobian(q_.col(k), J_);
+    model_->residual_jacobian(q_.col(k), des_[static_cast<std::size_t>(k)], J_);
     for (int r = 0; r < m_; ++r)
       for (int j = 0; j < n_; ++j) v[idx++] = J_(r, j);
   }
@@ -390,8 +390,17 @@ double Transcription::max_path_error(const VectorXd& x) const {
   double err = 0.0;
   for (int k = 0; k <= intervals(); ++k) {
     model_->tip(q_.col(k), tip_);
-    err = std::max(err, (tip_ - p_->path->eval(t_[k]).x).norm());
+    err = std::max(err, (tip_ - des_[static_cast<std::size_t>(k)].x).norm());
   }
+  return err;
+}
+
+double Transcription::max_orientation_error(const VectorXd& x) const {
+  if (!model_->pose()) return 0.0;
+  fill_q(x, q_);
+  double err = 0.0;
+  for (int k = 0; k <= intervals(); ++k)
+    err = std::max(err, model_->orientation_error(q_.col(k), des_[static_cast<std::size_t>(k)]));
   return err;
 }
 

@@ -8,9 +8,11 @@
 // difference formula reaches across one. With a single breakpoint at duration / 2 (the paper's path)
 // and N even this is the plain grid t_k = k T / N.
 //
-// Task. f(q) is the tip point, m = problem.task_dim() coordinates: 2 on a planar chain, 3 on a
-// spatial arm with a position task (the only tasks transcribed; a pose task is refused). The model
-// behind f, J (m x n) and tau is TranscriptionModel (transcription_model.hpp).
+// Task. The residual r(q, t_k) of the task at node k, m = problem.task_dim() rows: the tip point's
+// error f(q) - X_des(t_k) (2 on a planar chain, 3 on a spatial arm), and on a spatial arm's pose
+// task (m = 6) 3 orientation rows 1/2 vee(E - E^T), E = R_des(t_k)^T R(q), zero on the path. The
+// model behind r, its Jacobian, the task Jacobian J (m x n; the geometric one for a pose) and tau is
+// TranscriptionModel (transcription_model.hpp).
 //
 // Variables x = [q_1 .. q_N (n each), lambda_b (m per breakpoint), s (peak objective) or u_e (n per
 // torque point, sum-squares objective)]. The start node is not a variable: q_0 = q0. On a spatial
@@ -42,7 +44,7 @@
 // integrated second-order state (an index-3 system) can provoke. Central second differences have no
 // zig-zag null mode, and the scheme has no free end parameter that could zero the end torque.
 //
-// Constraints: f(q_k) = X_des(t_k) at k = 1..N (m rows each); continuity at each breakpoint (n rows);
+// Constraints: r(q_k, t_k) = 0 at k = 1..N (m rows each); continuity at each breakpoint (n rows);
 // with the peak objective, for every torque point e (one per node, two at a breakpoint) and joint i
 //   tau_{e,i} / tau_max_i - s <= 0   and   tau_{e,i} / |tau_min_i| + s >= 0,
 // tau_e = M(q) qdd_e + h(q, qd_e), with gravity, by rrb::inverse_dynamics (the planar or spatial
@@ -56,7 +58,8 @@
 // Derivatives: exact, by forward-mode differentiation (a one-direction dual number) of the
 // templated Newton-Euler recursion and of J(q)^T lambda: the planar copy (problems/model/
 // planar_chain_derivatives.hpp) or the spatial templates (problems/model/spatial_templates.hpp),
-// through TranscriptionModel; the tracking rows use the model's J. The Jacobian's structure is
+// through TranscriptionModel; the tracking rows use the residual's Jacobian (J itself for the tip
+// point; the orientation rows' closed form in transcription_model.hpp). The Jacobian's structure is
 // declared once. The Hessian of the Lagrangian is left to L-BFGS by default; with exact_hessian
 // (planar chains only: the constructor throws on a spatial arm, whose templates would need a
 // hyper-dual scalar with Eigen's traits) it is computed by forward-over-forward differentiation
@@ -111,8 +114,10 @@ class Transcription {
   Trajectory trajectory(const VectorXd& x) const;
   // max |tau'| over every torque point, both sides of every breakpoint included.
   double peak(const VectorXd& x) const;
-  // max |f(q_k) - X_des(t_k)| over the nodes, m.
+  // max |f(q_k) - X_des(t_k)| over the nodes, m (the tip point's error).
   double max_path_error(const VectorXd& x) const;
+  // Pose task: the largest angle between R(q_k) and R_des(t_k) over the nodes, rad; 0 otherwise.
+  double max_orientation_error(const VectorXd& x) const;
 
   // The programme's functions (also reachable through nlp()).
   double objective_value(const VectorXd& x) const;
@@ -170,9 +175,10 @@ class Transcription {
 
   const Problem* p_;
   PathObjective objective_;
-  int n_ = 0, m_ = 0;  // joints, task rows (2 planar, 3 spatial)
+  int n_ = 0, m_ = 0;  // joints, task rows (2 planar, 3 spatial position, 6 pose)
   std::shared_ptr<TranscriptionModel> model_;
   std::vector<double> t_;
+  std::vector<PathPoint> des_;  // per node: the path's point (and orientation) at t_k
   std::vector<TorquePoint> points_;
   std::vector<int> reported_;  // per node, the torque point returned in trajectory()
   std::vector<Continuity> cont_;
@@ -187,7 +193,7 @@ class Transcription {
   mutable VectorXd qd_, qdd_, tau_;   // n
   mutable MatrixXd dq_, dqd_, dqdd_;  // n x n: d tau / d (q, qd, qdd) at a point
   mutable MatrixXd J_;                // m x n
-  mutable VectorXd tip_, jt_;         // m, n
+  mutable VectorXd tip_, jt_;         // point_dim, n
   mutable MatrixXd djt_;              // n x n: d (J^T lambda_b) / d q_b
   struct AdBuffers;                   // buffers of the exact Hessian's recursions (transcription_hessian.cpp)
   std::shared_ptr<AdBuffers> ad_;

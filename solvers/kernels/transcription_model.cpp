@@ -1,5 +1,6 @@
 #include "solvers/kernels/transcription_model.hpp"
 
+#include <Eigen/LU>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -7,23 +8,33 @@
 #include "problems/model/dual.hpp"
 #include "problems/model/planar_chain_derivatives.hpp"
 #include "problems/model/spatial_templates.hpp"
+#include "problems/path/orientation.hpp"
 
 namespace rrb {
 namespace {
 
 using VectorXdual = Eigen::Matrix<Dual, Eigen::Dynamic, 1>;
 
-// out_j = lambda . (linear part of J's column j) = lambda . (sv_j + sw_j x p_tip): every spatial
-// vector of the kinematics is at the world origin, so the tip point moves at v + w x p_tip.
+// out_j = lambda . (J's column j): its linear part sv_j + sw_j x p_tip (every spatial vector of
+// the kinematics is at the world origin, so the tip point moves at v + w x p_tip), and with a pose
+// task (lambda of 6) its angular part sw_j.
 template <class S>
 void spatial_jt_times(const SpatialChain& c, const SpatialWorkspaceT<S>& ws, const Ref<const VectorXd>& lambda,
                       std::vector<S>& out) {
   using V3 = Eigen::Matrix<S, 3, 1>;
   const V3 l{S(lambda[0]), S(lambda[1]), S(lambda[2])};
+  const bool pose = lambda.size() == 6;
+  const V3 la = pose ? V3{S(lambda[3]), S(lambda[4]), S(lambda[5])} : V3::Zero();
   for (std::size_t j = 0; j < c.bodies.size(); ++j) {
     const V3 col = ws.sv[j] + ws.sw[j].cross(ws.p_tip);
     out[j] = l.dot(col);
+    if (pose) out[j] += la.dot(ws.sw[j]);
   }
+}
+
+// 1/2 vee(E - E^T): for a rotation E by angle a about the unit axis k, sin(a) k.
+Eigen::Vector3d skew_vee(const Eigen::Matrix3d& E) {
+  return 0.5 * Eigen::Vector3d(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
 }
 
 }  // namespace
@@ -57,15 +68,21 @@ struct TranscriptionModel::Buffers {
   Matrix6Xd J6;
   VectorXdual q, qd, qdd, tau;
   std::vector<Dual> out;
+  MatrixXd Jr, JJt;  // project(): m x n, m x m
+  VectorXd res;      // project(): m
 };
 
 TranscriptionModel::TranscriptionModel(const Problem& p)
     : planar_(p.robot.planar()), spatial_(p.robot.spatial()), n_(p.robot.dof()), m_(p.task_dim()) {
-  if (m_ != p.robot.point_dim())
-    throw std::invalid_argument("the whole-path transcription tracks the tip point only (task of " +
-                                std::to_string(p.robot.point_dim()) + " rows), not a task of " + std::to_string(m_) +
-                                " rows");
+  const bool pose_task = spatial_ && m_ == 6;
+  if (m_ != p.robot.point_dim() && !pose_task)
+    throw std::invalid_argument(
+        "the whole-path transcription tracks the tip point (task of " + std::to_string(p.robot.point_dim()) +
+        " rows) or a spatial arm's tip pose (6 rows), not a task of " + std::to_string(m_) + " rows");
   b_ = std::make_unique<Buffers>(p.robot);
+  b_->Jr.resize(m_, n_);
+  b_->JJt.resize(m_, m_);
+  b_->res.resize(m_);
 }
 
 TranscriptionModel::~TranscriptionModel() = default;
@@ -81,6 +98,57 @@ void TranscriptionModel::tip(const Ref<const VectorXd>& q, Ref<VectorXd> x) cons
   x = p;
 }
 
+double TranscriptionModel::orientation_error(const Ref<const VectorXd>& q, const PathPoint& des) const {
+  if (!pose()) return 0.0;
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  tip_pose(*spatial_, q, *b_->spatial, p, R);
+  return rotation_angle_between(des.R, R);
+}
+
+void TranscriptionModel::residual(const Ref<const VectorXd>& q, const PathPoint& des, Ref<VectorXd> r) const {
+  if (planar_) {
+    r = end_effector(*planar_, q, *b_->planar) - des.x;
+    return;
+  }
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+  tip_pose(*spatial_, q, *b_->spatial, p, R);
+  r.head(3) = p - des.x;
+  if (pose()) r.tail(3) = skew_vee(des.R.transpose() * R);
+}
+
+void TranscriptionModel::residual_jacobian(const Ref<const VectorXd>& q, const PathPoint& des, Ref<MatrixXd> Jr) const {
+  if (!pose()) {
+    jacobian(q, Jr);
+    return;
+  }
+  Eigen::Matrix3d R;
+  spatial_jacobian(*spatial_, q, *b_->spatial, b_->J6, nullptr, &R);
+  const Eigen::Matrix3d E = des.R.transpose() * R;
+  const Eigen::Matrix3d L = 0.5 * (E.trace() * Eigen::Matrix3d::Identity() - E) * des.R.transpose();
+  Jr.topRows(3) = b_->J6.topRows(3);
+  Jr.bottomRows(3).noalias() = L * b_->J6.bottomRows(3);
+}
+
+bool TranscriptionModel::project(const PathPoint& des, VectorXd& q) const {
+  Buffers& b = *b_;
+  const double tol = 1e-14 * (1.0 + des.x.norm());
+  for (int it = 0; it < 20; ++it) {
+    residual(q, des, b.res);
+    if (b.res.norm() < tol) return true;
+    residual_jacobian(q, des, b.Jr);
+    b.JJt.noalias() = b.Jr * b.Jr.transpose();
+    const Eigen::FullPivLU<MatrixXd> lu(b.JJt);
+    if (!lu.isInvertible()) return false;
+    q -= b.Jr.transpose() * lu.solve(b.res);
+    if (!q.allFinite()) return false;
+  }
+  residual(q, des, b.res);
+  // A residual of zero at an angle of pi (sin = 0) is not on the path: the angle decides.
+  return b.res.norm() < 1e-10 && orientation_error(q, des) < 1e-6;
+}
+
 void TranscriptionModel::jacobian(const Ref<const VectorXd>& q, Ref<MatrixXd> J) const {
   if (planar_) {
     rrb::jacobian(*planar_, q, *b_->planar, b_->J2);
@@ -88,7 +156,7 @@ void TranscriptionModel::jacobian(const Ref<const VectorXd>& q, Ref<MatrixXd> J)
     return;
   }
   spatial_jacobian(*spatial_, q, *b_->spatial, b_->J6);
-  J = b_->J6.topRows(3);
+  J = b_->J6.topRows(m_);
 }
 
 void TranscriptionModel::torque(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd,

@@ -1,5 +1,6 @@
-// The robot model as the whole-path transcription (transcription.hpp) sees it: the tip point
-// f(q) (m = 2 in the plane, 3 in space), its Jacobian J (m x n), the inverse dynamics
+// The robot model as the whole-path transcription (transcription.hpp) sees it: the task residual
+// r(q, t) (m = 2 in the plane, 3 for a spatial position task, 6 for a pose task) and its Jacobian,
+// the task Jacobian J (m x n), the inverse dynamics
 // tau = M(q) qdd + h(q, qd) with gravity (rrb::inverse_dynamics, the rollout's), and their exact
 // first derivatives, for a planar chain or a spatial one behind one interface.
 //
@@ -9,6 +10,13 @@
 // (problems/model/spatial_templates.hpp) on Dual, one pass per direction, d tau / d qdd = M(q) by
 // the composite-rigid-body algorithm, and d (J^T lambda) / d q from the kinematics template on Dual.
 // Second derivatives (the exact Hessian) exist for the planar chain only (planar() non-null).
+//
+// Pose task (docs/methods.md, "Whole path"): the residual is the tip point's error (3 rows) over
+//   r_o(q, t) = 1/2 vee(E - E^T),  E = R_des(t)^T R(q)   (3 rows: sin(angle) times the unit axis of E),
+// zero at R = R_des. Its Jacobian follows from dR/dq_i = [w_i]x R (w_i the angular column i of the
+// geometric Jacobian): dE_i = [u_i]x E with u_i = R_des^T w_i, and the identity
+// [u]x E + E^T [u]x = [(tr(E) 1 - E) u]x gives d r_o / d q = 1/2 (tr(E) 1 - E) R_des^T J_w, which is
+// R_des^T J_w on the path. The task Jacobian J of the continuity rows is the geometric one (6 x n).
 #pragma once
 
 #include <memory>
@@ -19,7 +27,8 @@ namespace rrb {
 
 class TranscriptionModel {
  public:
-  // Throws std::invalid_argument if the task is not the robot's tip point (m = 2 planar, 3 spatial).
+  // Throws std::invalid_argument unless the task is the tip point (m = 2 planar, 3 spatial) or, on a
+  // spatial arm, the tip pose (m = 6).
   explicit TranscriptionModel(const Problem& p);
   ~TranscriptionModel();
   TranscriptionModel(const TranscriptionModel&) = delete;
@@ -28,10 +37,19 @@ class TranscriptionModel {
   int dof() const { return n_; }
   int task_dim() const { return m_; }
   const PlanarChain* planar() const { return planar_; }  // null for a spatial chain
+  bool pose() const { return m_ == 6; }                  // the task has orientation rows
 
-  // f(q) (m).
+  // The tip point f(q) (2 or 3).
   void tip(const Ref<const VectorXd>& q, Ref<VectorXd> x) const;
-  // J(q) (m x n).
+  // The angle (rad, in [0, pi]) between the tip's rotation and des.R; 0 on a position task.
+  double orientation_error(const Ref<const VectorXd>& q, const PathPoint& des) const;
+  // The task residual r(q) (m) against the desired point des: f(q) - des.x, then (pose) r_o.
+  void residual(const Ref<const VectorXd>& q, const PathPoint& des, Ref<VectorXd> r) const;
+  // d r / d q (m x n): J's position rows, then (pose) d r_o / d q.
+  void residual_jacobian(const Ref<const VectorXd>& q, const PathPoint& des, Ref<MatrixXd> Jr) const;
+  // Moves q onto des (r = 0) by minimum-norm Gauss-Newton steps on r; false if it does not get there.
+  bool project(const PathPoint& des, VectorXd& q) const;
+  // The task Jacobian J(q) (m x n; pose: the geometric one, linear rows first).
   void jacobian(const Ref<const VectorXd>& q, Ref<MatrixXd> J) const;
   // tau (n).
   void torque(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,

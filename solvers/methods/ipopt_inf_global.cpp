@@ -10,18 +10,26 @@
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
 // (auto) L-BFGS, and where it has not converged within lbfgs_iterations, the exact Hessian from
 // the same start. Why, and how the two compare: docs/performance-inf-global.md. The exact
-// Hessian is the planar chain's only: on a spatial arm (position task, m = 3) hessian=exact is
-// refused and auto is L-BFGS alone, capped at max_iter. The optimum
+// Hessian is the planar chain's only: on a spatial arm (position task, m = 3, or pose task, m = 6:
+// the tip point's 3 rows and 3 orientation rows, transcription_model.hpp) hessian=exact is refused
+// and auto is L-BFGS alone, capped at max_iter. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
 // errors).
 //
 // Initialisation: a local method's rollout (option init; auto: hs-min-torque-range on a planar
 // chain, hs-pinv on a spatial arm) interpolated at the nodes by cubic Hermite interpolation of its
-// (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates); if that rollout
+// (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates; on a pose task the
+// tip pose, by Gauss-Newton on the transcription's residual); if that rollout
 // fails, hs-pinv's; if that fails too, q0 carried along the path node by node (minimum-norm
 // Gauss-Newton steps). The initial s is the peak |tau'| of the initial positions under the
 // transcription's own scheme.
+//
+// Pose task: the orientation residual 1/2 vee(E - E^T) is sin(angle) times the axis, so it also
+// vanishes at an angle of pi. The solve starts on the right branch (every node projected to within
+// 1e-6 rad of R_des) and stays there in practice, since the constraint is then far from that root;
+// a returned optimum with a node off the desired orientation by more than 1e-6 rad (the angle of
+// rotation_angle_between, independent of the residual) is reported as a solver_error all the same.
 //
 // Mesh check (option mesh_check, on by default): after an ok solve at N intervals, a second solve at
 // 2N started from the first's trajectory; the change of the minimised measure (the peak, absolute;
@@ -33,6 +41,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +50,7 @@
 #include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/backends/ipopt_options.hpp"
 #include "solvers/kernels/transcription.hpp"
+#include "solvers/kernels/transcription_model.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -110,11 +120,27 @@ struct IpoptL2GlobalOptions : WholePathOptions {
   static void declare(OptionBinder<IpoptL2GlobalOptions>& b) { declare_shared(b); }
 };
 
+// The largest angle (rad) between a node's orientation and the path's that counts as on the path.
+constexpr double kOrientationTolerance = 1e-6;
+
+// Moves q onto the path at t: the tip point (project_to_point), or with a pose task the tip pose
+// (pose non-null: Gauss-Newton on the transcription's residual). False if it does not get there.
+bool project_node(const Problem& p, const TranscriptionModel* pose, double t, VectorXd& q, RobotWorkspace& ws) {
+  const PathPoint des = p.path->eval(t);
+  return pose ? pose->project(des, q) : project_to_point(p.robot, des.x, q, ws);
+}
+
+// The pose task's model for project_node, or null on a tip-point task.
+std::unique_ptr<TranscriptionModel> pose_model(const Problem& p) {
+  return p.task == TaskKind::pose ? std::make_unique<TranscriptionModel>(p) : nullptr;
+}
+
 // Positions at the node times from a rollout: cubic Hermite interpolation of (q, q_dot) between the
 // rollout's nodes (O(dt^4)), then projected onto the path.
 MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double>& t) {
   const int n = p.robot.dof();
   RobotWorkspace ws(p.robot);
+  const std::unique_ptr<TranscriptionModel> pose = pose_model(p);
   MatrixXd q(n, static_cast<Eigen::Index>(t.size()));
   const auto& rt = tr.t;
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -128,7 +154,7 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
     const auto ca = static_cast<Eigen::Index>(a), cb = static_cast<Eigen::Index>(b);
     VectorXd qk = (2 * s3 - 3 * s2 + 1) * tr.q.col(ca) + (s3 - 2 * s2 + s) * H * tr.qd.col(ca) +
                   (-2 * s3 + 3 * s2) * tr.q.col(cb) + (s3 - s2) * H * tr.qd.col(cb);
-    project_to_point(p.robot, p.path->eval(t[k]).x, qk, ws);
+    project_node(p, pose.get(), t[k], qk, ws);
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
   q.col(0) = p.q0;
@@ -138,12 +164,13 @@ MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double
 // q0 carried along the path: each node's positions projected from the previous node's.
 MatrixXd carried(const Problem& p, const std::vector<double>& t) {
   RobotWorkspace ws(p.robot);
+  const std::unique_ptr<TranscriptionModel> pose = pose_model(p);
   MatrixXd q(p.robot.dof(), static_cast<Eigen::Index>(t.size()));
   VectorXd qk = p.q0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (k > 0) {
       VectorXd trial = qk;
-      if (project_to_point(p.robot, p.path->eval(t[k]).x, trial, ws)) qk = trial;
+      if (project_node(p, pose.get(), t[k], trial, ws)) qk = trial;
     }
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }
@@ -361,6 +388,16 @@ class WholePathIpopt {
       // Both sides of every breakpoint (the trajectory carries only the right-hand side).
       res.counters["peak_all_points"] = tr->peak(out.x);
       res.counters["node_path_error_max"] = tr->max_path_error(out.x);
+      if (p.task == TaskKind::pose) {
+        const double angle = tr->max_orientation_error(out.x);
+        res.counters["node_orientation_error_max"] = angle;
+        // The wrong root of sin(angle) (header): converged, but not onto the path's orientation.
+        if (res.status == Status::ok && !(angle <= kOrientationTolerance)) {
+          res.status = Status::solver_error;
+          res.message += "; but a node's orientation is " + format_number(angle) +
+                         " rad off the path's (the orientation residual also vanishes at an angle of pi)";
+        }
+      }
     }
     return res;
   }

@@ -1,0 +1,258 @@
+// The whole-path transcription on a pose task (m = 6: the tip point and 3 orientation rows
+// 1/2 vee(E - E^T), E = R_des^T R): the orientation residual and its closed-form Jacobian against
+// rotation_angle_between and central finite differences at random configurations, the pose
+// projection that initialises the solve, the transcription's constraint Jacobian against central
+// differences on a two-piece Panda pose path (so that a breakpoint's continuity rows and their 6
+// multipliers are in), and ipopt-inf-global / ipopt-l2-global on that path: ok, on the position
+// and the orientation at every node by forward kinematics of the returned q (independent of the
+// NLP's residual), within the joint ranges, and no higher than the best local method that
+// finishes ok, on the same grid (and, for the peak, than the best rollout's own peak).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <set>
+#include <string>
+
+#include "bench/record/results_io.hpp"
+#include "bench/run/rollout.hpp"
+#include "bench/run/runner.hpp"
+#include "problems/io/problem_file.hpp"
+#include "problems/path/orientation.hpp"
+#include "solvers/kernels/transcription.hpp"
+#include "solvers/kernels/transcription_model.hpp"
+#include "solvers/method.hpp"
+
+namespace rrb {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+// panda-pose-line over `duration`: a quarter of its line with a bang-bang time law (two pieces, a
+// breakpoint in the middle), while the flange turns by `turn` rad about the world z axis from its
+// start orientation (angle = turn (t / duration)^2, so w and w_dot are nonzero).
+Problem short_pose(double duration, double turn) {
+  Problem p = load_catalogue_problem("panda-pose-line");
+  EXPECT_EQ(p.task, TaskKind::pose);
+  const PathPoint a = p.path->eval(0.0), b = p.path->eval(p.duration);
+  const PointVector end = a.x + 0.25 * (b.x - a.x);
+  auto line = std::make_shared<StraightLinePath>(a.x, end, TimeLaw::bang_bang, 0.0, duration);
+  auto turning = std::make_shared<OrientationPath>(
+      a.R, Vector3d::UnitZ(),
+      std::vector<OrientationPath::Segment>{{0.0, duration, {0.0, 0.0, turn / (duration * duration)}}});
+  p.path = std::make_shared<PosePath>(line, turning);
+  p.duration = duration;
+  return p;
+}
+
+Matrix3d tip_rotation(const Problem& p, const VectorXd& q) {
+  SpatialWorkspace ws(*p.robot.spatial());
+  Vector3d x;
+  Matrix3d R;
+  tip_pose(*p.robot.spatial(), q, ws, x, R);
+  return R;
+}
+
+TEST(InfGlobalPose, OrientationResidualIsSinAngleTimesAxisAndItsJacobianMatchesCentralDifferences) {
+  const Problem p = load_catalogue_problem("panda-pose-line");
+  const TranscriptionModel model(p);
+  ASSERT_EQ(model.task_dim(), 6);
+  ASSERT_TRUE(model.pose());
+  const int n = model.dof();
+  // On the path at the start: the problem's q0 carries its R_des(0).
+  VectorXd r(6);
+  model.residual(p.q0, p.path->eval(0.0), r);
+  EXPECT_LT(r.norm(), 1e-9);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 0.5), angle(0.05, 3.0);
+  double worst_sin = 0.0, worst_axis = 0.0, worst_jac = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    VectorXd q = p.q0;
+    for (int j = 0; j < n; ++j) q[j] += u(rng);
+    // R_des a rotation away from R(q), about a random axis by angles up to 3 rad (past pi / 2, where
+    // sin(angle) turns back, too).
+    const Vector3d axis = Vector3d(u(rng), u(rng), u(rng)).normalized();
+    PathPoint des = p.path->eval(0.3 * trial / 20.0);
+    des.R = Eigen::AngleAxisd(angle(rng), axis).toRotationMatrix() * tip_rotation(p, q);
+    model.residual(q, des, r);
+    const double a = rotation_angle_between(des.R, tip_rotation(p, q));
+    worst_sin = std::max(worst_sin, std::abs(r.tail(3).norm() - std::sin(a)));
+    // Its direction: the axis of E = R_des^T R, in R_des's axes.
+    const Eigen::AngleAxisd e(Matrix3d(des.R.transpose() * tip_rotation(p, q)));
+    worst_axis = std::max(worst_axis, (r.tail(3) - std::sin(e.angle()) * e.axis()).norm());
+    MatrixXd Jr(6, n);
+    model.residual_jacobian(q, des, Jr);
+    const double h = 1e-6;
+    VectorXd rp(6), rm(6);
+    for (int j = 0; j < n; ++j) {
+      VectorXd qp = q, qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      model.residual(qp, des, rp);
+      model.residual(qm, des, rm);
+      worst_jac = std::max(worst_jac, ((rp - rm) / (2 * h) - Jr.col(j)).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst_sin, 1e-12);
+  EXPECT_LT(worst_axis, 1e-12);
+  EXPECT_LT(worst_jac, 1e-8);
+}
+
+// The initialisation's projection: from a perturbed configuration onto the pose at a time on the
+// path, by the residual's Gauss-Newton steps: both errors at rounding, and the arm moves little.
+TEST(InfGlobalPose, ProjectionPutsTheArmOnThePose) {
+  const Problem p = short_pose(0.6, 0.2);
+  const TranscriptionModel model(p);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (double t : {0.1, 0.3, 0.55}) {
+    const PathPoint des = p.path->eval(t);
+    VectorXd q = p.q0;
+    for (int j = 0; j < q.size(); ++j) q[j] += u(rng);
+    const VectorXd start = q;
+    ASSERT_TRUE(model.project(des, q)) << "t = " << t;
+    PointVector x(3);
+    model.tip(q, x);
+    EXPECT_LT((x - des.x).norm(), 1e-10);
+    EXPECT_LT(rotation_angle_between(des.R, tip_rotation(p, q)), 1e-10);
+    EXPECT_LT((q - start).norm(), 1.0);
+  }
+}
+
+TEST(InfGlobalPose, ConstraintJacobianMatchesCentralDifferences) {
+  const Problem p = short_pose(0.6, 0.2);
+  const int n = p.robot.dof();
+  for (PathObjective obj : {PathObjective::peak, PathObjective::sum_squares}) {
+    const Transcription tr(p, 8, obj);
+    ASSERT_EQ(tr.breakpoints(), 1);
+    const int N = tr.intervals();
+    const int torque_rows = (obj == PathObjective::peak ? 2 : 1) * n * tr.torque_points();
+    EXPECT_EQ(tr.num_constraints(), 6 * N + n + torque_rows);  // 6 task rows per node, n continuity rows
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    MatrixXd q(n, N + 1);
+    for (int k = 0; k <= N; ++k)
+      for (int j = 0; j < n; ++j) q(j, k) = p.q0[j] + 0.3 * std::sin(0.7 * k + j) + u(rng);
+    VectorXd x = tr.pack(q);
+    for (int i = N * n; i < N * n + 6; ++i) x[i] += u(rng);  // lambda_b, all 6
+    const NlpProblem nlp = tr.nlp();
+    const auto& st = nlp.jacobian_structure;
+    VectorXd values(static_cast<Eigen::Index>(st.size()));
+    nlp.jacobian(x, values);
+    MatrixXd exact = MatrixXd::Zero(nlp.m, nlp.n);
+    std::set<std::pair<int, int>> declared;
+    for (std::size_t k = 0; k < st.size(); ++k) {
+      EXPECT_TRUE(declared.insert(st[k]).second);
+      exact(st[k].first, st[k].second) = values[static_cast<Eigen::Index>(k)];
+    }
+    const double step = 1e-6;
+    double rel = 0.0, outside = 0.0;
+    VectorXd gp(nlp.m), gm(nlp.m);
+    for (int j = 0; j < nlp.n; ++j) {
+      VectorXd xp = x, xm = x;
+      xp[j] += step;
+      xm[j] -= step;
+      nlp.g(xp, gp);
+      nlp.g(xm, gm);
+      const VectorXd fd = (gp - gm) / (2 * step);
+      for (int i = 0; i < nlp.m; ++i) {
+        if (declared.count({i, j}))
+          rel = std::max(rel, std::abs(fd[i] - exact(i, j)) / std::max(1.0, std::abs(exact(i, j))));
+        else
+          outside = std::max(outside, std::abs(fd[i]));
+      }
+    }
+    EXPECT_LT(rel, 1e-6);
+    EXPECT_EQ(outside, 0.0);
+  }
+}
+
+// A local method's rollout at the transcription's nodes (the node times are multiples of dt) and
+// its peak |tau'| over the whole rollout; empty positions if it did not finish ok within the ranges.
+struct LocalRun {
+  MatrixXd q;
+  double rollout_peak = 0.0;
+};
+LocalRun local_run(const Problem& p, const std::string& method, const Transcription& tr) {
+  RolloutOptions o;
+  o.record_series = true;
+  const RunRecord r = execute_run(p, MethodSpec{method, method, {}}, o);
+  LocalRun out;
+  if (r.status != Status::ok || r.summary.joint_limit_nodes > 0) return out;
+  out.rollout_peak = r.summary.tau_norm_peak;
+  out.q.resize(p.robot.dof(), static_cast<Eigen::Index>(tr.times().size()));
+  for (std::size_t k = 0; k < tr.times().size(); ++k) {
+    std::size_t best = 0;
+    for (std::size_t j = 0; j < r.series.t.size(); ++j)
+      if (std::abs(r.series.t[j] - tr.times()[k]) < std::abs(r.series.t[best] - tr.times()[k])) best = j;
+    out.q.col(static_cast<Eigen::Index>(k)) = r.series.q.col(static_cast<Eigen::Index>(best));
+  }
+  return out;
+}
+
+TEST(InfGlobalPose, OptimaTrackThePoseAndBeatTheBestLocalMethod) {
+  const Problem p = short_pose(0.6, 0.2);
+  const int N = 24;
+  const Transcription tr(p, N, PathObjective::peak), tr2(p, N, PathObjective::sum_squares);
+  // The references: every local method here that finishes ok within the ranges, on the same grid.
+  double best_peak = 1e300, best_sum = 1e300, best_rollout_peak = 1e300;
+  std::string best_peak_method, best_sum_method;
+  for (const char* m : {"hs-pinv", "hs-inertia-pinv", "lp-inf-local"}) {
+    const LocalRun l = local_run(p, m, tr);
+    if (l.q.size() == 0) continue;
+    const double pk = tr.peak(tr.pack(l.q)), sum = tr2.objective_value(tr2.pack(l.q));
+    std::cout << m << " on the grid: peak " << pk << ", sum of squares " << sum << " (rollout's peak " << l.rollout_peak
+              << ")\n";
+    if (pk < best_peak) {
+      best_peak = pk;
+      best_peak_method = m;
+    }
+    if (sum < best_sum) {
+      best_sum = sum;
+      best_sum_method = m;
+    }
+    best_rollout_peak = std::min(best_rollout_peak, l.rollout_peak);
+  }
+  ASSERT_FALSE(best_peak_method.empty()) << "no local method finished ok";
+  for (const char* method : {"ipopt-inf-global", "ipopt-l2-global"}) {
+    RolloutOptions o;
+    o.record_series = true;
+    const RunRecord r =
+        execute_run(p, MethodSpec{method, method, {{"nodes", std::to_string(N)}, {"mesh_check", "false"}}}, o);
+    ASSERT_EQ(r.status, Status::ok) << method << ": " << r.message;
+    EXPECT_LT(r.counters.at("node_orientation_error_max").get<double>(), 1e-7) << method;
+    // Position and orientation at every node from the returned q by forward kinematics.
+    ASSERT_EQ(r.series.t.size(), static_cast<std::size_t>(N + 1)) << method;
+    SpatialWorkspace ws(*p.robot.spatial());
+    double pos = 0.0, ang = 0.0;
+    for (std::size_t k = 0; k < r.series.t.size(); ++k) {
+      Vector3d x;
+      Matrix3d R;
+      tip_pose(*p.robot.spatial(), r.series.q.col(static_cast<Eigen::Index>(k)), ws, x, R);
+      const PathPoint des = p.path->eval(r.series.t[k]);
+      pos = std::max(pos, (x - Vector3d(des.x)).norm());
+      ang = std::max(ang, rotation_angle_between(des.R, R));
+    }
+    EXPECT_LT(pos, 1e-7) << method;
+    EXPECT_LT(ang, 1e-7) << method;
+    EXPECT_EQ(r.summary.joint_limit_nodes, 0) << method;
+    const double pk = r.counters.at("peak_all_points").get<double>();
+    const double obj = r.counters.at("objective").get<double>();
+    std::cout << method << ": peak " << pk << ", objective " << obj << ", orientation error " << ang << " rad, "
+              << r.counters.at("ipopt_iterations") << " iterations (best local on the grid: peak " << best_peak << " "
+              << best_peak_method << ", sum " << best_sum << " " << best_sum_method << ")\n";
+    if (std::string(method) == "ipopt-inf-global") {
+      EXPECT_LE(pk, best_peak + 1e-6);
+      // And below every ok rollout's own peak over all its dt steps (lp-inf-local's is the lowest:
+      // on the coarser grid its non-smooth self-motion costs it twice that).
+      EXPECT_LE(pk, best_rollout_peak + 1e-6);
+    } else
+      EXPECT_LE(obj, best_sum * (1 + 1e-6));
+  }
+}
+
+}  // namespace
+}  // namespace rrb
