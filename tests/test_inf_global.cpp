@@ -342,7 +342,9 @@ TEST(InfGlobalPaper, AutoTurnsToTheExactHessianWhenLbfgsHasNotConverged) {
   const nlohmann::json c = run(p, "ipopt-inf-global", {{"hessian", "lbfgs"}, {"max_iter", "3"}});
   EXPECT_EQ(c.at("status"), "not_converged") << c.at("message");
   EXPECT_EQ(c.at("counters").at("hessian"), "lbfgs");
-  EXPECT_TRUE(c.at("events").empty());
+  // Its only event is init=auto's choice of start: no Hessian fallback.
+  ASSERT_EQ(c.at("events").size(), 1u);
+  EXPECT_EQ(c.at("events")[0].at("type"), "init_auto");
 }
 
 TEST(InfGlobalPaper, InitialisationDoesNotChangeTheOptimum) {
@@ -469,15 +471,14 @@ TEST(InfGlobalAnalytic, RedundantArmHoldingStillUnderGravity) {
   p.robot.planar()->tau_max[c] = 2 * std::abs(g[c]);
   p.robot.planar()->tau_min = -p.robot.planar()->tau_max;
 
-  // Through the runner with the default init. (Measured: hs-min-torque-range's self-motion falls
-  // under gravity and diverges, whiplash, so the method falls back to hs-pinv, which holds still.)
+  // Through the runner with the default init, auto: the best of the candidates that finish.
+  // (Measured: hs-min-torque-range's self-motion falls under gravity and diverges, whiplash.)
   const nlohmann::json r =
       run_to_json(execute_run(p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "40"}}},
                               RolloutOptions{.record_series = true}));  // the series inline
   ASSERT_EQ(r.at("status"), "ok") << r.at("message");
-  if (r.at("counters").at("init") != "hs-min-torque-range") {
-    EXPECT_EQ(events_of(r, "init_fallback").size(), 1u);
-  }
+  ASSERT_EQ(events_of(r, "init_auto").size(), 1u);
+  EXPECT_EQ(events_of(r, "init_auto")[0].at("data").at("used"), r.at("counters").at("init"));
   std::cout << std::setprecision(12) << "3R holding still (runner, init " << r.at("counters").at("init") << "): peak "
             << peak_of(r) << "\n"
             << std::setprecision(6);

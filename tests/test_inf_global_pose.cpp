@@ -6,7 +6,8 @@
 // multipliers are in), and ipopt-inf-global / ipopt-l2-global on that path: ok, on the position
 // and the orientation at every node by forward kinematics of the returned q (independent of the
 // NLP's residual), within the joint ranges, and no higher than the best local method that
-// finishes ok, on the same grid (and, for the peak, than the best rollout's own peak).
+// finishes ok, on the same grid (and, for the peak, than the best rollout's own peak). And init=auto:
+// the start is the candidate with the lowest peak on the grid among those finishing in range.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -252,6 +253,79 @@ TEST(InfGlobalPose, OptimaTrackThePoseAndBeatTheBestLocalMethod) {
     } else
       EXPECT_LE(obj, best_sum * (1 + 1e-6));
   }
+}
+
+// The init=auto event of a run of ipopt-inf-global.
+nlohmann::json init_auto_event(const RunRecord& r) {
+  for (const Event& e : r.events)
+    if (e.type == "init_auto") return e.data;
+  ADD_FAILURE() << "no init_auto event";
+  return nlohmann::json::object();
+}
+
+// init=auto (issue #15): every candidate rolled out, and the start is the one with the lowest peak
+// |tau'| on the grid among those that finish ok within the joint ranges. Each candidate's record is
+// checked against a run of its own (status, joint ranges) and its positions on the same grid (peak).
+TEST(InfGlobalPose, InitAutoStartsFromTheBestLocalMethodInRange) {
+  const Problem p = short_pose(0.6, 0.2);
+  const int N = 24;
+  const Transcription tr(p, N, PathObjective::peak);
+  const RunRecord r = execute_run(
+      p, MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", std::to_string(N)}, {"mesh_check", "false"}}},
+      RolloutOptions{});
+  ASSERT_EQ(r.status, Status::ok) << r.message;
+  const nlohmann::json ev = init_auto_event(r);
+  ASSERT_EQ(ev.at("candidates").size(), 5u);
+  std::string best;
+  double best_peak = 1e300;
+  for (const nlohmann::json& c : ev.at("candidates")) {
+    const std::string m = c.at("method");
+    const RunRecord own = execute_run(p, MethodSpec{m, m, {}}, RolloutOptions{.record_series = true});
+    ASSERT_EQ(c.at("finished").get<bool>(), own.status == Status::ok) << m;
+    if (own.status != Status::ok) continue;
+    EXPECT_EQ(c.at("in_range").get<bool>(), own.summary.joint_limit_nodes == 0) << m;
+    // Its positions at the nodes (multiples of dt: the rollout's own nodes, on the path already).
+    MatrixXd q(p.robot.dof(), N + 1);
+    for (int k = 0; k <= N; ++k) {
+      std::size_t j = 0;
+      while (j + 1 < own.series.t.size() && std::abs(own.series.t[j] - tr.times()[k]) > 1e-9) ++j;
+      q.col(k) = own.series.q.col(static_cast<Eigen::Index>(j));
+    }
+    EXPECT_NEAR(c.at("peak").get<double>(), tr.peak(tr.pack(q)), 1e-6) << m;
+    std::cout << m << ": in range " << c.at("in_range") << ", peak on the grid " << c.at("peak") << "\n";
+    if (own.summary.joint_limit_nodes == 0 && c.at("peak").get<double>() < best_peak) {
+      best_peak = c.at("peak").get<double>();
+      best = m;
+    }
+  }
+  ASSERT_FALSE(best.empty());
+  EXPECT_EQ(ev.at("used"), best);
+  EXPECT_FALSE(ev.at("fallback").get<bool>());
+  EXPECT_EQ(r.counters.at("init"), best);
+  EXPECT_NEAR(r.counters.at("initial_peak").get<double>(), best_peak, 1e-12);
+}
+
+// No candidate within the joint ranges (ranges of 0.01 rad about q0, which the path leaves): the
+// old default, hs-pinv on an arm, whichever range it leaves, and the event says it fell back.
+TEST(InfGlobalPose, InitAutoFallsBackWhenNoCandidateStaysInRange) {
+  Problem p = short_pose(0.6, 0.2);
+  SpatialChain c = *p.robot.spatial();
+  c.q_min = p.q0.array() - 0.01;
+  c.q_max = p.q0.array() + 0.01;
+  p.robot = Robot(c);
+  const RunRecord r = execute_run(
+      p,
+      MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "8"}, {"mesh_check", "false"}, {"max_iter", "2"}}},
+      RolloutOptions{});
+  const nlohmann::json ev = init_auto_event(r);
+  for (const nlohmann::json& cand : ev.at("candidates")) {
+    if (cand.at("finished").get<bool>()) {
+      EXPECT_FALSE(cand.at("in_range").get<bool>()) << cand;
+    }
+  }
+  EXPECT_EQ(ev.at("used"), "hs-pinv");
+  EXPECT_TRUE(ev.at("fallback").get<bool>());
+  EXPECT_EQ(r.counters.at("init"), "hs-pinv");
 }
 
 }  // namespace

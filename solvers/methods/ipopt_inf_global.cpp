@@ -17,12 +17,16 @@
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
 // errors).
 //
-// Initialisation: a local method's rollout (option init; auto: hs-min-torque-range on a planar
-// chain, hs-pinv on a spatial arm) interpolated at the nodes by cubic Hermite interpolation of its
-// (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates; on a pose task the
-// tip pose, by Gauss-Newton on the transcription's residual); if that rollout
-// fails, hs-pinv's; if that fails too, q0 carried along the path node by node (minimum-norm
-// Gauss-Newton steps). The initial s is the peak |tau'| of the initial positions under the
+// Initialisation: a local method's rollout (option init) interpolated at the nodes by cubic Hermite
+// interpolation of its (q, q_dot) and projected onto the path (the tip point, 2 or 3 coordinates;
+// on a pose task the tip pose, by Gauss-Newton on the transcription's residual:
+// solvers/kernels/whole_path_init.hpp); if that rollout fails, hs-pinv's; if that fails too, q0
+// carried along the path node by node (minimum-norm Gauss-Newton steps). init=auto (issue #15)
+// rolls out every candidate (kAutoCandidates) and takes the one whose positions, so sampled, have
+// the lowest peak |tau'| on the grid among those that finished ok with every joint in range; if
+// none did, the old default (hs-min-torque-range on a planar chain, hs-pinv on an arm), then
+// hs-pinv, whichever finished; the event init_auto records every candidate and the choice, the
+// counter init the choice. The initial s is the peak |tau'| of the initial positions under the
 // transcription's own scheme.
 //
 // Pose task: the orientation residual 1/2 vee(E - E^T) is sin(angle) times the axis, so it also
@@ -41,16 +45,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "problems/load_measures.hpp"
-#include "problems/model/inverse_kinematics.hpp"
 #include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/backends/ipopt_options.hpp"
 #include "solvers/kernels/transcription.hpp"
-#include "solvers/kernels/transcription_model.hpp"
+#include "solvers/kernels/whole_path_init.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -82,8 +87,9 @@ struct WholePathOptions : IpoptOptions {
               0, 100000);
     b.choice("init", static_cast<std::string O::*>(&WholePathOptions::init),
              "local method whose rollout initialises the solve (falls back to hs-pinv, then to q0 carried "
-             "along the path); none: q0 carried along the path; auto: hs-min-torque-range on a planar chain, "
-             "hs-pinv on a spatial arm",
+             "along the path); none: q0 carried along the path; auto: of the local methods listed here but "
+             "ipopt-inf-local, the one that finishes ok within the joint ranges with the lowest peak |tau'| on "
+             "the grid (none such: hs-min-torque-range on a planar chain, hs-pinv on an arm)",
              {"auto", "hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "ipopt-inf-local", "tma",
               "none"});
     declare_ipopt_options(b, "Ipopt iteration cap", 1000000);
@@ -123,59 +129,9 @@ struct IpoptL2GlobalOptions : WholePathOptions {
 // The largest angle (rad) between a node's orientation and the path's that counts as on the path.
 constexpr double kOrientationTolerance = 1e-6;
 
-// Moves q onto the path at t: the tip point (project_to_point), or with a pose task the tip pose
-// (pose non-null: Gauss-Newton on the transcription's residual). False if it does not get there.
-bool project_node(const Problem& p, const TranscriptionModel* pose, double t, VectorXd& q, RobotWorkspace& ws) {
-  const PathPoint des = p.path->eval(t);
-  return pose ? pose->project(des, q) : project_to_point(p.robot, des.x, q, ws);
-}
-
-// The pose task's model for project_node, or null on a tip-point task.
-std::unique_ptr<TranscriptionModel> pose_model(const Problem& p) {
-  return p.task == TaskKind::pose ? std::make_unique<TranscriptionModel>(p) : nullptr;
-}
-
-// Positions at the node times from a rollout: cubic Hermite interpolation of (q, q_dot) between the
-// rollout's nodes (O(dt^4)), then projected onto the path.
-MatrixXd sample(const Problem& p, const Trajectory& tr, const std::vector<double>& t) {
-  const int n = p.robot.dof();
-  RobotWorkspace ws(p.robot);
-  const std::unique_ptr<TranscriptionModel> pose = pose_model(p);
-  MatrixXd q(n, static_cast<Eigen::Index>(t.size()));
-  const auto& rt = tr.t;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const auto it = std::upper_bound(rt.begin(), rt.end(), t[k]);
-    std::size_t b = static_cast<std::size_t>(it - rt.begin());
-    b = std::clamp<std::size_t>(b, 1, rt.size() - 1);
-    const std::size_t a = b - 1;
-    const double H = rt[b] - rt[a];
-    const double s = H > 0.0 ? std::clamp((t[k] - rt[a]) / H, 0.0, 1.0) : 0.0;
-    const double s2 = s * s, s3 = s2 * s;
-    const auto ca = static_cast<Eigen::Index>(a), cb = static_cast<Eigen::Index>(b);
-    VectorXd qk = (2 * s3 - 3 * s2 + 1) * tr.q.col(ca) + (s3 - 2 * s2 + s) * H * tr.qd.col(ca) +
-                  (-2 * s3 + 3 * s2) * tr.q.col(cb) + (s3 - s2) * H * tr.qd.col(cb);
-    project_node(p, pose.get(), t[k], qk, ws);
-    q.col(static_cast<Eigen::Index>(k)) = qk;
-  }
-  q.col(0) = p.q0;
-  return q;
-}
-
-// q0 carried along the path: each node's positions projected from the previous node's.
-MatrixXd carried(const Problem& p, const std::vector<double>& t) {
-  RobotWorkspace ws(p.robot);
-  const std::unique_ptr<TranscriptionModel> pose = pose_model(p);
-  MatrixXd q(p.robot.dof(), static_cast<Eigen::Index>(t.size()));
-  VectorXd qk = p.q0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (k > 0) {
-      VectorXd trial = qk;
-      if (project_node(p, pose.get(), t[k], trial, ws)) qk = trial;
-    }
-    q.col(static_cast<Eigen::Index>(k)) = qk;
-  }
-  return q;
-}
+// init=auto's candidates: the init choices but ipopt-inf-local, whose rollout alone costs more than
+// most solves (8 ms a step on the Panda, results/).
+const char* const kAutoCandidates[] = {"hs-min-torque-range", "hs-pinv", "hs-inertia-pinv", "hs-min-torque", "tma"};
 
 // The solve both methods share: transcribe, initialise, hand to Ipopt, and read the result back.
 class WholePathIpopt {
@@ -284,27 +240,62 @@ class WholePathIpopt {
     std::unique_ptr<Transcription> tr = transcribe(options_.hessian == HessianKind::exact);
     if (!tr) return res;
 
-    // Initial positions: the trajectory given, else the requested rollout, then hs-pinv's, then q0
-    // carried along the path.
-    // auto: hs-min-torque-range's rollout on a planar chain; on the arms it leaves the joint ranges
-    // and peaks far above hs-pinv's (docs/performance-inf-global.md, "The arms"), so hs-pinv there.
-    const std::string init = options_.init != "auto" ? options_.init
-                             : p.robot.planar()      ? "hs-min-torque-range"
-                                                     : "hs-pinv";
+    // Initial positions: the trajectory given, else the requested rollout (auto: the best candidate's),
+    // then hs-pinv's, then q0 carried along the path.
+    // auto's fallback: hs-min-torque-range's rollout on a planar chain; on the arms it leaves the
+    // joint ranges and peaks far above hs-pinv's (docs/performance-inf-global.md, "The arms").
+    const std::string fallback_init = p.robot.planar() ? "hs-min-torque-range" : "hs-pinv";
+    const std::string init = options_.init != "auto" ? options_.init : fallback_init;
+    const auto roll = [&](const std::string& spec) {
+      try {
+        return context.rollout_local(spec);
+      } catch (const std::exception&) {  // e.g. a method this build does not register
+        return Trajectory{};
+      }
+    };
     std::string used = "none";
     Trajectory guess;
     if (start_from) {
       guess = *start_from;
       used = "the solve at " + std::to_string((guess.t.size() - 1)) + " intervals";
+    } else if (options_.init == "auto" && context.rollout_local) {
+      nlohmann::json tried = nlohmann::json::array();
+      std::map<std::string, Trajectory> finished;
+      double best = std::numeric_limits<double>::infinity();
+      for (const char* spec : kAutoCandidates) {
+        if (stopped() || out_of_time()) break;
+        Trajectory t = roll(spec);
+        nlohmann::json c = {{"method", spec}, {"finished", t.t.size() >= 2}};
+        if (t.t.size() >= 2) {
+          // Scored where the solve starts: its positions sampled onto this grid (a rollout's own
+          // peak misleads for non-smooth self-motion, which the grid's differences amplify).
+          const bool in_range = within_ranges(p.robot, t);
+          const double pk = tr->peak(tr->pack(sample_rollout(p, t, tr->times())));
+          c["in_range"] = in_range;
+          c["peak"] = pk;
+          if (in_range && pk < best) {
+            best = pk;
+            used = spec;
+          }
+          finished.emplace(spec, std::move(t));
+        }
+        tried.push_back(c);
+      }
+      bool fell_back = false;
+      if (used == "none")
+        for (const std::string& spec : {fallback_init, std::string("hs-pinv")})
+          if (finished.count(spec)) {
+            used = spec;
+            fell_back = true;
+            break;
+          }
+      if (used != "none") guess = std::move(finished.at(used));
+      res.events.push_back({0.0, "init_auto", {{"candidates", tried}, {"used", used}, {"fallback", fell_back}}});
     } else if (init != "none" && context.rollout_local) {
       std::vector<std::string> specs{init};
       if (init != "hs-pinv") specs.push_back("hs-pinv");
       for (const std::string& spec : specs) {
-        try {
-          guess = context.rollout_local(spec);
-        } catch (const std::exception&) {  // e.g. a method this build does not register
-          guess = Trajectory{};
-        }
+        guess = roll(spec);
         if (guess.t.size() >= 2) {
           used = spec;
           break;
@@ -313,7 +304,7 @@ class WholePathIpopt {
       if (used != init) res.events.push_back({0.0, "init_fallback", {{"requested", init}, {"used", used}}});
     }
     if (stopped() || out_of_time()) return stop_early("while initialising");
-    const MatrixXd q_init = guess.t.size() >= 2 ? sample(p, guess, tr->times()) : carried(p, tr->times());
+    const MatrixXd q_init = guess.t.size() >= 2 ? sample_rollout(p, guess, tr->times()) : carry_start(p, tr->times());
 
     const VectorXd x0 = tr->pack(q_init);
     const double initial_peak = tr->peak(x0);
