@@ -100,6 +100,13 @@ TEST(InfGlobalPose, OrientationResidualIsSinAngleTimesAxisAndItsJacobianMatchesC
   EXPECT_LT(worst_sin, 1e-12);
   EXPECT_LT(worst_axis, 1e-12);
   EXPECT_LT(worst_jac, 1e-8);
+  // The wrong root: half a turn off, the residual vanishes too, and only the angle tells (which is
+  // why the method checks the angle of the returned nodes, not the residual).
+  PathPoint flipped = p.path->eval(0.0);
+  flipped.R = Eigen::AngleAxisd(M_PI, Vector3d(0.0, 0.6, 0.8)).toRotationMatrix() * tip_rotation(p, p.q0);
+  model.residual(p.q0, flipped, r);
+  EXPECT_LT(r.tail(3).norm(), 1e-12);
+  EXPECT_NEAR(model.orientation_error(p.q0, flipped), M_PI, 1e-9);
 }
 
 // The initialisation's projection: from a perturbed configuration onto the pose at a time on the

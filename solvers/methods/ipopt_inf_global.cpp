@@ -32,8 +32,9 @@
 // Pose task: the orientation residual 1/2 vee(E - E^T) is sin(angle) times the axis, so it also
 // vanishes at an angle of pi. The solve starts on the right branch (every node projected to within
 // 1e-6 rad of R_des) and stays there in practice, since the constraint is then far from that root;
-// a returned optimum with a node off the desired orientation by more than 1e-6 rad (the angle of
-// rotation_angle_between, independent of the residual) is reported as a solver_error all the same.
+// a returned ok optimum with a node more than pi/2 off the desired orientation (the angle of
+// rotation_angle_between, independent of the residual: about |r_o| on the right branch, about
+// pi - |r_o| on the wrong one) is reported as a solver_error all the same.
 //
 // Mesh check (option mesh_check, on by default): after an ok solve at N intervals, a second solve at
 // 2N started from the first's trajectory; the change of the minimised measure (the peak, absolute;
@@ -126,8 +127,8 @@ struct IpoptL2GlobalOptions : WholePathOptions {
   static void declare(OptionBinder<IpoptL2GlobalOptions>& b) { declare_shared(b); }
 };
 
-// The largest angle (rad) between a node's orientation and the path's that counts as on the path.
-constexpr double kOrientationTolerance = 1e-6;
+// Beyond this angle (rad) from R_des a node's small orientation residual is sin's wrong root.
+constexpr double kWrongBranchAngle = 1.5707963267948966;  // pi / 2
 
 // init=auto's candidates: the init choices but ipopt-inf-local, whose rollout alone costs more than
 // most solves (8 ms a step on the Panda, results/).
@@ -383,7 +384,7 @@ class WholePathIpopt {
         const double angle = tr->max_orientation_error(out.x);
         res.counters["node_orientation_error_max"] = angle;
         // The wrong root of sin(angle) (header): converged, but not onto the path's orientation.
-        if (res.status == Status::ok && !(angle <= kOrientationTolerance)) {
+        if (res.status == Status::ok && !(angle <= kWrongBranchAngle)) {
           res.status = Status::solver_error;
           res.message += "; but a node's orientation is " + format_number(angle) +
                          " rad off the path's (the orientation residual also vanishes at an angle of pi)";
