@@ -25,6 +25,7 @@
 #include "solvers/kernels/transcription.hpp"
 #include "solvers/kernels/transcription_model.hpp"
 #include "solvers/method.hpp"
+#include "transcription_checks.hpp"
 
 namespace rrb {
 namespace {
@@ -146,35 +147,10 @@ TEST(InfGlobalPose, ConstraintJacobianMatchesCentralDifferences) {
       for (int j = 0; j < n; ++j) q(j, k) = p.q0[j] + 0.3 * std::sin(0.7 * k + j) + u(rng);
     VectorXd x = tr.pack(q);
     for (int i = N * n; i < N * n + 6; ++i) x[i] += u(rng);  // lambda_b, all 6
-    const NlpProblem nlp = tr.nlp();
-    const auto& st = nlp.jacobian_structure;
-    VectorXd values(static_cast<Eigen::Index>(st.size()));
-    nlp.jacobian(x, values);
-    MatrixXd exact = MatrixXd::Zero(nlp.m, nlp.n);
-    std::set<std::pair<int, int>> declared;
-    for (std::size_t k = 0; k < st.size(); ++k) {
-      EXPECT_TRUE(declared.insert(st[k]).second);
-      exact(st[k].first, st[k].second) = values[static_cast<Eigen::Index>(k)];
-    }
-    const double step = 1e-6;
-    double rel = 0.0, outside = 0.0;
-    VectorXd gp(nlp.m), gm(nlp.m);
-    for (int j = 0; j < nlp.n; ++j) {
-      VectorXd xp = x, xm = x;
-      xp[j] += step;
-      xm[j] -= step;
-      nlp.g(xp, gp);
-      nlp.g(xm, gm);
-      const VectorXd fd = (gp - gm) / (2 * step);
-      for (int i = 0; i < nlp.m; ++i) {
-        if (declared.count({i, j}))
-          rel = std::max(rel, std::abs(fd[i] - exact(i, j)) / std::max(1.0, std::abs(exact(i, j))));
-        else
-          outside = std::max(outside, std::abs(fd[i]));
-      }
-    }
-    EXPECT_LT(rel, 1e-6);
-    EXPECT_EQ(outside, 0.0);
+    const testing::FdCheck c = testing::check_derivatives(tr, x);
+    EXPECT_LT(c.max_rel_error, 1e-6);
+    EXPECT_EQ(c.max_outside, 0.0);
+    EXPECT_LT(c.max_grad_error, 1e-6);
   }
 }
 
@@ -191,13 +167,7 @@ LocalRun local_run(const Problem& p, const std::string& method, const Transcript
   LocalRun out;
   if (r.status != Status::ok || r.summary.joint_limit_nodes > 0) return out;
   out.rollout_peak = r.summary.tau_norm_peak;
-  out.q.resize(p.robot.dof(), static_cast<Eigen::Index>(tr.times().size()));
-  for (std::size_t k = 0; k < tr.times().size(); ++k) {
-    std::size_t best = 0;
-    for (std::size_t j = 0; j < r.series.t.size(); ++j)
-      if (std::abs(r.series.t[j] - tr.times()[k]) < std::abs(r.series.t[best] - tr.times()[k])) best = j;
-    out.q.col(static_cast<Eigen::Index>(k)) = r.series.q.col(static_cast<Eigen::Index>(best));
-  }
+  out.q = testing::nearest_node_positions(r, tr);
   return out;
 }
 

@@ -19,6 +19,7 @@
 #include "problems/model/inverse_kinematics.hpp"
 #include "solvers/kernels/transcription.hpp"
 #include "solvers/method.hpp"
+#include "transcription_checks.hpp"
 
 namespace rrb {
 namespace {
@@ -38,23 +39,7 @@ Problem short_panda(double duration, TimeLaw law) {
   return p;
 }
 
-// Node positions of hs-pinv's rollout at the nearest rollout node (a feasible local trajectory).
-MatrixXd hs_pinv_positions(const Problem& p, const Transcription& tr) {
-  MadeMethod m = method_registry().make("hs-pinv", {});
-  m.method->reset(p);
-  RolloutOptions o;
-  o.record_series = true;
-  const RunRecord r = rollout(p, *m.method, o);
-  EXPECT_EQ(r.status, Status::ok) << r.message;
-  MatrixXd q(p.robot.dof(), static_cast<Eigen::Index>(tr.times().size()));
-  for (std::size_t k = 0; k < tr.times().size(); ++k) {
-    std::size_t best = 0;
-    for (std::size_t j = 0; j < r.series.t.size(); ++j)
-      if (std::abs(r.series.t[j] - tr.times()[k]) < std::abs(r.series.t[best] - tr.times()[k])) best = j;
-    q.col(static_cast<Eigen::Index>(k)) = r.series.q.col(static_cast<Eigen::Index>(best));
-  }
-  return q;
-}
+using testing::hs_pinv_positions;
 
 TEST(InfGlobalSpatial, ConstraintJacobianAndGradientMatchCentralDifferences) {
   const Problem p = short_panda(0.6, TimeLaw::bang_bang);
@@ -78,39 +63,10 @@ TEST(InfGlobalSpatial, ConstraintJacobianAndGradientMatchCentralDifferences) {
     for (int i = N * n; i < N * n + 3; ++i) x[i] += u(rng);
     const NlpProblem nlp = tr.nlp();
     EXPECT_TRUE(nlp.hessian_structure.empty());
-    const auto& st = nlp.jacobian_structure;
-    VectorXd values(static_cast<Eigen::Index>(st.size()));
-    nlp.jacobian(x, values);
-    MatrixXd exact = MatrixXd::Zero(nlp.m, nlp.n);
-    std::set<std::pair<int, int>> declared;
-    for (std::size_t k = 0; k < st.size(); ++k) {
-      EXPECT_TRUE(declared.insert(st[k]).second);
-      exact(st[k].first, st[k].second) = values[static_cast<Eigen::Index>(k)];
-    }
-    VectorXd grad(nlp.n);
-    nlp.grad_f(x, grad);
-    const double step = 1e-6;
-    double rel = 0.0, outside = 0.0, grad_err = 0.0;
-    VectorXd gp(nlp.m), gm(nlp.m);
-    for (int j = 0; j < nlp.n; ++j) {
-      VectorXd xp = x, xm = x;
-      xp[j] += step;
-      xm[j] -= step;
-      nlp.g(xp, gp);
-      nlp.g(xm, gm);
-      const VectorXd fd = (gp - gm) / (2 * step);
-      for (int i = 0; i < nlp.m; ++i) {
-        if (declared.count({i, j}))
-          rel = std::max(rel, std::abs(fd[i] - exact(i, j)) / std::max(1.0, std::abs(exact(i, j))));
-        else
-          outside = std::max(outside, std::abs(fd[i]));
-      }
-      grad_err = std::max(grad_err,
-                          std::abs((nlp.f(xp) - nlp.f(xm)) / (2 * step) - grad[j]) / std::max(1.0, std::abs(grad[j])));
-    }
-    EXPECT_LT(rel, 1e-6);
-    EXPECT_EQ(outside, 0.0);
-    EXPECT_LT(grad_err, 1e-6);
+    const testing::FdCheck c = testing::check_derivatives(tr, x);
+    EXPECT_LT(c.max_rel_error, 1e-6);
+    EXPECT_EQ(c.max_outside, 0.0);
+    EXPECT_LT(c.max_grad_error, 1e-6);
   }
 }
 
