@@ -9,6 +9,7 @@
 #include <iostream>
 #include <string>
 
+#include "lp_tests.hpp"
 #include "problems/io/generate.hpp"
 #include "random_states.hpp"
 #include "solvers/kernels/lp_certificate.hpp"
@@ -18,10 +19,9 @@
 namespace rrb {
 namespace {
 
+using rrb::testing::counter;
 using rrb::testing::peak;
 using rrb::testing::RandomStates;
-
-long counter(const LocalMethod& m, const char* name) { return m.counters()[name].get<long>(); }
 
 TEST(LpColdStart, DualVertexReachesTheFeasibleStartsOptimumInFewerPivots) {
   for (int n : {3, 4, 5, 7, 10, 16, 24, 32, 48, 64}) {
