@@ -6,7 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
-add_executable(rrb_micro micro.cpp spatial.cpp lp_peers.cpp)
+add_executable(rrb_micro micro.cpp spatial.cpp lp_peers.cpp lp_peer_solvers.cpp)
 target_include_directories(rrb_micro PRIVATE ${GLPK_INCLUDE_DIR})
 target_link_libraries(rrb_micro PRIVATE rrb_bench benchmark::benchmark rrb_warnings PkgConfig::CLP ${GLPK_LIBRARY})
 # The spatial model against KDL and MuJoCo (spatial.cpp), on the URDF files of problems/robots/.
