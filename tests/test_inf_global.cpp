@@ -286,9 +286,12 @@ TEST(InfGlobalPaper, AutoTurnsToTheExactHessianWhenLbfgsHasNotConverged) {
   const nlohmann::json c = run(p, "ipopt-inf-global", {{"hessian", "lbfgs"}, {"max_iter", "3"}});
   EXPECT_EQ(c.at("status"), "not_converged") << c.at("message");
   EXPECT_EQ(c.at("counters").at("hessian"), "lbfgs");
-  // Its only event is init=auto's choice of start: no Hessian fallback.
-  ASSERT_EQ(c.at("events").size(), 1u);
-  EXPECT_EQ(c.at("events")[0].at("type"), "init_auto");
+  // Its events are init=auto's choice of start and its one retry from the next candidate: no
+  // Hessian fallback.
+  EXPECT_TRUE(events_of(c, "hessian_fallback").empty());
+  EXPECT_EQ(events_of(c, "init_auto").size(), 1u);
+  EXPECT_EQ(events_of(c, "init_retry").size(), 1u);
+  EXPECT_EQ(c.at("events").size(), 2u);
 }
 
 TEST(InfGlobalPaper, InitialisationDoesNotChangeTheOptimum) {

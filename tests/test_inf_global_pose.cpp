@@ -11,11 +11,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "bench/record/results_io.hpp"
 #include "bench/run/rollout.hpp"
@@ -280,6 +282,37 @@ TEST(InfGlobalPose, InitAutoStartsFromTheBestLocalMethodInRange) {
   EXPECT_FALSE(ev.at("fallback").get<bool>());
   EXPECT_EQ(r.counters.at("init"), best);
   EXPECT_NEAR(r.counters.at("initial_peak").get<double>(), best_peak, 1e-12);
+}
+
+// A solve from the best start that does not converge (here capped at 2 iterations) is run once
+// more from the next candidate in range, by the peaks the init_auto event lists, and says so.
+TEST(InfGlobalPose, InitAutoRetriesFromTheNextCandidateWhenTheSolveFails) {
+  const Problem p = short_pose(0.6, 0.2);
+  const RunRecord r = execute_run(
+      p,
+      MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "8"}, {"mesh_check", "false"}, {"max_iter", "2"}}},
+      RolloutOptions{});
+  EXPECT_EQ(r.status, Status::not_converged) << r.message;
+  const nlohmann::json ev = init_auto_event(r);
+  std::vector<std::pair<double, std::string>> in_range;
+  for (const nlohmann::json& c : ev.at("candidates"))
+    if (c.at("finished").get<bool>() && c.at("in_range").get<bool>())
+      in_range.emplace_back(c.at("peak").get<double>(), c.at("method").get<std::string>());
+  ASSERT_GE(in_range.size(), 2u);
+  std::sort(in_range.begin(), in_range.end());
+  EXPECT_EQ(ev.at("used"), in_range[0].second);
+  int retries = 0;
+  for (const Event& e : r.events)
+    if (e.type == "init_retry") {
+      ++retries;
+      EXPECT_EQ(e.data.at("from"), in_range[0].second);
+      EXPECT_EQ(e.data.at("to"), in_range[1].second);
+      EXPECT_EQ(e.data.at("status"), "not_converged");
+      EXPECT_EQ(e.data.at("iterations"), 2);
+    }
+  EXPECT_EQ(retries, 1);
+  EXPECT_EQ(r.counters.at("init"), in_range[1].second);
+  EXPECT_EQ(r.counters.at("ipopt_iterations"), 4);  // both solves
 }
 
 // No candidate within the joint ranges (ranges of 0.01 rad about q0, which the path leaves): the

@@ -26,7 +26,9 @@
 // the lowest peak |tau'| on the grid among those that finished ok with every joint in range; if
 // none did, the old default (hs-min-torque-range on a planar chain, hs-pinv on an arm), then
 // hs-pinv, whichever finished; the event init_auto records every candidate and the choice, the
-// counter init the choice. The initial s is the peak |tau'| of the initial positions under the
+// counter init the choice. If the solve from that start does not converge, it is run once more
+// from the next candidate in range (event init_retry; the counter init then names it). The
+// initial s is the peak |tau'| of the initial positions under the
 // transcription's own scheme.
 //
 // Pose task: the orientation residual 1/2 vee(E - E^T) is sin(angle) times the axis, so it also
@@ -256,12 +258,14 @@ class WholePathIpopt {
     };
     std::string used = "none";
     Trajectory guess;
+    // auto: the finished candidates, and those in range by their peak on this grid, lowest first.
+    std::map<std::string, Trajectory> finished;
+    std::vector<std::pair<double, std::string>> ranked;
     if (start_from) {
       guess = *start_from;
       used = "the solve at " + std::to_string((guess.t.size() - 1)) + " intervals";
     } else if (options_.init == "auto" && context.rollout_local) {
       nlohmann::json tried = nlohmann::json::array();
-      std::map<std::string, Trajectory> finished;
       double best = std::numeric_limits<double>::infinity();
       for (const char* spec : kAutoCandidates) {
         if (stopped() || out_of_time()) break;
@@ -278,6 +282,7 @@ class WholePathIpopt {
             best = pk;
             used = spec;
           }
+          if (in_range) ranked.emplace_back(pk, spec);
           finished.emplace(spec, std::move(t));
         }
         tried.push_back(c);
@@ -290,7 +295,8 @@ class WholePathIpopt {
             fell_back = true;
             break;
           }
-      if (used != "none") guess = std::move(finished.at(used));
+      std::sort(ranked.begin(), ranked.end());
+      if (used != "none") guess = finished.at(used);
       res.events.push_back({0.0, "init_auto", {{"candidates", tried}, {"used", used}, {"fallback", fell_back}}});
     } else if (init != "none" && context.rollout_local) {
       std::vector<std::string> specs{init};
@@ -307,8 +313,8 @@ class WholePathIpopt {
     if (stopped() || out_of_time()) return stop_early("while initialising");
     const MatrixXd q_init = guess.t.size() >= 2 ? sample_rollout(p, guess, tr->times()) : carry_start(p, tr->times());
 
-    const VectorXd x0 = tr->pack(q_init);
-    const double initial_peak = tr->peak(x0);
+    VectorXd x0 = tr->pack(q_init);
+    double initial_peak = tr->peak(x0);
     IpoptSettings st = ipopt_settings(options_);
     st.max_cpu_time = options_.max_cpu_time;
     st.print_level = options_.print_level;
@@ -356,6 +362,27 @@ class WholePathIpopt {
       out = solve_with(*tr, options_.max_iter);
       iterations += out.iterations;
       hessian_used = "exact";
+    }
+
+    // auto: the solve from the best start did not converge (the time limit and an interrupt end it as
+    // they are): once more from the next candidate in range, as a lower starting peak is no promise
+    // of convergence (on iiwa-line L-BFGS stalls from hs-inertia-pinv's start and converges
+    // from hs-pinv's).
+    if (options_.init == "auto" && !start_from && ranked.size() >= 2 && out.status != Status::ok &&
+        out.status != Status::time_limit && !out.interrupted && !stopped() && !out_of_time()) {
+      const std::string next = ranked[1].second;
+      res.events.push_back({0.0,
+                            "init_retry",
+                            {{"from", used},
+                             {"status", std::string(to_string(out.status))},
+                             {"message", out.message},
+                             {"iterations", out.iterations},
+                             {"to", next}}});
+      x0 = tr->pack(sample_rollout(p, finished.at(next), tr->times()));
+      initial_peak = tr->peak(x0);
+      used = next;
+      out = solve_with(*tr, options_.max_iter);
+      iterations += out.iterations;
     }
 
     res.status = out.status;
