@@ -108,46 +108,13 @@ TEST(InfGlobalTranscription, ExactHessianMatchesCentralDifferencesOfTheLagrangia
       for (Eigen::Index j = 0; j < x.size(); ++j) x[j] += 1e-3 * noise(rng);
       VectorXd lambda(nlp.m);
       for (Eigen::Index i = 0; i < lambda.size(); ++i) lambda[i] = noise(rng);
-      const double obj_factor = 0.7;
-      const auto& hs = nlp.hessian_structure;
-      VectorXd hv(static_cast<Eigen::Index>(hs.size()));
-      nlp.hessian(x, obj_factor, lambda, hv);
-      MatrixXd H = MatrixXd::Zero(nlp.n, nlp.n);
-      std::set<std::pair<int, int>> declared;
-      for (std::size_t k = 0; k < hs.size(); ++k) {
-        EXPECT_GE(hs[k].first, hs[k].second) << what << ": upper-triangle entry";
-        EXPECT_TRUE(declared.insert(hs[k]).second) << what << ": duplicate entry";
-        H(hs[k].first, hs[k].second) = H(hs[k].second, hs[k].first) = hv[static_cast<Eigen::Index>(k)];
-      }
-      const auto& st = nlp.jacobian_structure;
-      auto grad_lagrangian = [&](const VectorXd& y) {
-        VectorXd jv(static_cast<Eigen::Index>(st.size())), gf(nlp.n);
-        nlp.jacobian(y, jv);
-        nlp.grad_f(y, gf);
-        VectorXd gl = obj_factor * gf;
-        for (std::size_t k = 0; k < st.size(); ++k)
-          gl[st[k].second] += lambda[st[k].first] * jv[static_cast<Eigen::Index>(k)];
-        return gl;
-      };
-      const double step = 1e-6;
-      double rel = 0.0, outside = 0.0;
-      for (int j = 0; j < nlp.n; ++j) {
-        VectorXd xp = x, xm = x;
-        xp[j] += step;
-        xm[j] -= step;
-        const VectorXd fd = (grad_lagrangian(xp) - grad_lagrangian(xm)) / (2 * step);
-        for (int i = 0; i < nlp.n; ++i) {
-          const std::pair<int, int> e{std::max(i, j), std::min(i, j)};
-          if (declared.count(e))
-            rel = std::max(rel, std::abs(fd[i] - H(i, j)) / std::max(1.0, std::abs(H(i, j))));
-          else
-            outside = std::max(outside, std::abs(fd[i]));
-        }
-      }
+      const testing::HessianCheck h = testing::check_hessian(tr, x, lambda, 0.7);
+      const double rel = h.max_rel_error;
+      EXPECT_GT(h.entries, 0u) << what;
+      EXPECT_LT(h.max_outside, 1e-6) << what << ": a non-zero outside the declared structure";
       EXPECT_LT(rel, 1e-5) << what;
-      EXPECT_LT(outside, 1e-6) << what << ": a non-zero outside the declared structure";
       worst = std::max(worst, rel);
-      std::cout << what << ": exact Hessian, " << hs.size() << " entries, max relative error " << rel << "\n";
+      std::cout << what << ": exact Hessian, " << h.entries << " entries, max relative error " << rel << "\n";
     }
   }
   RecordProperty("hessian_fd_max_relative_error", std::to_string(worst));

@@ -3,7 +3,8 @@
 // rotation_angle_between and central finite differences at random configurations, the pose
 // projection that initialises the solve, the transcription's constraint Jacobian against central
 // differences on a two-piece Panda pose path (so that a breakpoint's continuity rows and their 6
-// multipliers are in), and ipopt-inf-global / ipopt-l2-global on that path: ok, on the position
+// multipliers are in), its exact Hessian against differences of the Lagrangian's gradient, and
+// ipopt-inf-global / ipopt-l2-global on that path: ok, on the position
 // and the orientation at every node by forward kinematics of the returned q (independent of the
 // NLP's residual), within the joint ranges, and no higher than the best local method that
 // finishes ok, on the same grid (and, for the peak, than the best rollout's own peak). And init=auto:
@@ -142,17 +143,32 @@ TEST(InfGlobalPose, ConstraintJacobianMatchesCentralDifferences) {
     const int N = tr.intervals();
     const int torque_rows = (obj == PathObjective::peak ? 2 : 1) * n * tr.torque_points();
     EXPECT_EQ(tr.num_constraints(), 6 * N + n + torque_rows);  // 6 task rows per node, n continuity rows
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(-0.2, 0.2);
-    MatrixXd q(n, N + 1);
-    for (int k = 0; k <= N; ++k)
-      for (int j = 0; j < n; ++j) q(j, k) = p.q0[j] + 0.3 * std::sin(0.7 * k + j) + u(rng);
-    VectorXd x = tr.pack(q);
-    for (int i = N * n; i < N * n + 6; ++i) x[i] += u(rng);  // lambda_b, all 6
+    const VectorXd x = testing::moving_off_path_start(p, tr);  // lambda_b, all 6, perturbed
     const testing::FdCheck c = testing::check_derivatives(tr, x);
     EXPECT_LT(c.max_rel_error, 1e-6);
     EXPECT_EQ(c.max_outside, 0.0);
     EXPECT_LT(c.max_grad_error, 1e-6);
+  }
+}
+
+// The exact Hessian on the pose task (the orientation rows' second derivatives in; 6 multipliers
+// at the breakpoint) against central differences of the Lagrangian's gradient.
+TEST(InfGlobalPose, ExactHessianMatchesCentralDifferencesOfTheLagrangianGradient) {
+  const Problem p = short_pose(0.6, 0.2);
+  std::mt19937 rng(13);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (PathObjective obj : {PathObjective::peak, PathObjective::sum_squares}) {
+    const Transcription tr(p, 6, obj, true);
+    ASSERT_EQ(tr.breakpoints(), 1);
+    const VectorXd x = testing::moving_off_path_start(p, tr);
+    VectorXd lambda(tr.num_constraints());
+    for (Eigen::Index i = 0; i < lambda.size(); ++i) lambda[i] = noise(rng);
+    const testing::HessianCheck h = testing::check_hessian(tr, x, lambda, 0.7);
+    EXPECT_GT(h.entries, 0u);
+    EXPECT_LT(h.max_rel_error, 1e-5);
+    EXPECT_LT(h.max_outside, 1e-6) << "a non-zero outside the declared structure";
+    std::cout << (obj == PathObjective::peak ? "peak" : "sum-squares") << ": exact Hessian, " << h.entries
+              << " entries, max relative error " << h.max_rel_error << "\n";
   }
 }
 
@@ -290,7 +306,9 @@ TEST(InfGlobalPose, InitAutoRetriesFromTheNextCandidateWhenTheSolveFails) {
   const Problem p = short_pose(0.6, 0.2);
   const RunRecord r = execute_run(
       p,
-      MethodSpec{"ipopt-inf-global", "ipopt-inf-global", {{"nodes", "8"}, {"mesh_check", "false"}, {"max_iter", "2"}}},
+      MethodSpec{"ipopt-inf-global",
+                 "ipopt-inf-global",
+                 {{"nodes", "8"}, {"mesh_check", "false"}, {"max_iter", "2"}, {"hessian", "lbfgs"}}},
       RolloutOptions{});
   EXPECT_EQ(r.status, Status::not_converged) << r.message;
   const nlohmann::json ev = init_auto_event(r);

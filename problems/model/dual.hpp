@@ -1,67 +1,87 @@
 // Dual numbers for forward-mode differentiation of the models' recursions: Dual, a + b eps
 // (eps^2 = 0) with one derivative direction, and its Eigen NumTraits, so that fixed-size Eigen
 // matrices of duals run the model's templates (spatial_templates.hpp, planar_chain_derivatives):
-// seeding q_j's derivative with 1 gives d/dq_j of every result. HDual (hyper-dual) carries two
-// directions and their mixed second derivative.
+// seeding q_j's derivative with 1 gives d/dq_j of every result. Dual is DualT<double>; nested,
+// Dual2 = DualT<Dual> is forward over forward: (a + b e1) + (c + d e1) e2, seeded with b = 1 along
+// one direction and c = 1 along another, gives the mixed second derivative in d (x.d.d), which is how
+// the spatial templates are differentiated twice. HDual (hyper-dual) carries two directions and
+// their mixed second derivative in four plain doubles, for the planar chain's scalar recursions.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 
 namespace rrb {
 
-struct Dual {
-  double v = 0.0;  // value
-  double d = 0.0;  // derivative along the seeded direction
-  Dual() = default;
-  Dual(double value, double derivative = 0.0) : v(value), d(derivative) {}  // NOLINT: implicit
+template <class T>
+struct DualT {
+  T v{};  // value
+  T d{};  // derivative along the seeded direction
+  DualT() = default;
+  DualT(T value, T derivative = T(0)) : v(value), d(derivative) {}  // NOLINT: implicit
+  // A constant of a nested dual from a plain number (one conversion, as for Dual).
+  template <class U, std::enable_if_t<std::is_arithmetic_v<U> && !std::is_arithmetic_v<T>, int> = 0>
+  DualT(U value) : v(value), d(0) {}  // NOLINT: implicit
 
-  Dual& operator+=(const Dual& o) {
+  DualT& operator+=(const DualT& o) {
     v += o.v;
     d += o.d;
     return *this;
   }
-  Dual& operator-=(const Dual& o) {
+  DualT& operator-=(const DualT& o) {
     v -= o.v;
     d -= o.d;
     return *this;
   }
-  Dual& operator*=(const Dual& o) {
+  DualT& operator*=(const DualT& o) {
     d = d * o.v + v * o.d;
     v *= o.v;
     return *this;
   }
-  Dual& operator/=(const Dual& o) {
+  DualT& operator/=(const DualT& o) {
     d = (d * o.v - v * o.d) / (o.v * o.v);
     v /= o.v;
     return *this;
   }
+  // Hidden friends, so that a plain number converts on either side (2.0 * x).
+  friend DualT operator+(DualT a, const DualT& b) { return a += b; }
+  friend DualT operator-(DualT a, const DualT& b) { return a -= b; }
+  friend DualT operator*(DualT a, const DualT& b) { return a *= b; }
+  friend DualT operator/(DualT a, const DualT& b) { return a /= b; }
+  friend DualT operator-(const DualT& a) { return {-a.v, -a.d}; }
+  friend DualT operator+(const DualT& a) { return a; }
+  friend bool operator<(const DualT& a, const DualT& b) { return a.v < b.v; }
+  friend bool operator>(const DualT& a, const DualT& b) { return a.v > b.v; }
+  friend bool operator<=(const DualT& a, const DualT& b) { return a.v <= b.v; }
+  friend bool operator>=(const DualT& a, const DualT& b) { return a.v >= b.v; }
+  friend bool operator==(const DualT& a, const DualT& b) { return a.v == b.v && a.d == b.d; }
+  friend bool operator!=(const DualT& a, const DualT& b) { return !(a == b); }
+
+  friend DualT sin(const DualT& a) {
+    using std::cos;
+    using std::sin;
+    return {sin(a.v), cos(a.v) * a.d};
+  }
+  friend DualT cos(const DualT& a) {
+    using std::cos;
+    using std::sin;
+    return {cos(a.v), -sin(a.v) * a.d};
+  }
+  friend DualT sqrt(const DualT& a) {
+    using std::sqrt;
+    const T s = sqrt(a.v);
+    return {s, a.d / (T(2) * s)};
+  }
+  friend DualT abs(const DualT& a) { return a.v < T(0) ? -a : a; }
+  friend DualT abs2(const DualT& a) { return a * a; }
+  friend DualT conj(const DualT& a) { return a; }
+  friend DualT real(const DualT& a) { return a; }
+  friend DualT imag(const DualT&) { return {}; }
 };
 
-inline Dual operator+(Dual a, const Dual& b) { return a += b; }
-inline Dual operator-(Dual a, const Dual& b) { return a -= b; }
-inline Dual operator*(Dual a, const Dual& b) { return a *= b; }
-inline Dual operator/(Dual a, const Dual& b) { return a /= b; }
-inline Dual operator-(const Dual& a) { return {-a.v, -a.d}; }
-inline Dual operator+(const Dual& a) { return a; }
-inline bool operator<(const Dual& a, const Dual& b) { return a.v < b.v; }
-inline bool operator>(const Dual& a, const Dual& b) { return a.v > b.v; }
-inline bool operator<=(const Dual& a, const Dual& b) { return a.v <= b.v; }
-inline bool operator>=(const Dual& a, const Dual& b) { return a.v >= b.v; }
-inline bool operator==(const Dual& a, const Dual& b) { return a.v == b.v && a.d == b.d; }
-inline bool operator!=(const Dual& a, const Dual& b) { return !(a == b); }
-
-inline Dual sin(const Dual& a) { return {std::sin(a.v), std::cos(a.v) * a.d}; }
-inline Dual cos(const Dual& a) { return {std::cos(a.v), -std::sin(a.v) * a.d}; }
-inline Dual sqrt(const Dual& a) {
-  const double s = std::sqrt(a.v);
-  return {s, a.d / (2.0 * s)};
-}
-inline Dual abs(const Dual& a) { return a.v < 0 ? -a : a; }
-inline Dual abs2(const Dual& a) { return a * a; }
-inline Dual conj(const Dual& a) { return a; }
-inline Dual real(const Dual& a) { return a; }
-inline Dual imag(const Dual&) { return {}; }
+using Dual = DualT<double>;
+using Dual2 = DualT<Dual>;
 
 // Hyper-dual number (forward over forward) with two directions: v + a e1 + b e2 + ab e1 e2,
 // e1^2 = e2^2 = 0; ab carries the second derivative along (e1, e2).
@@ -92,20 +112,20 @@ inline HDual sin(HDual x) {
 }  // namespace rrb
 
 namespace Eigen {
-template <>
-struct NumTraits<rrb::Dual> : NumTraits<double> {
-  using Real = rrb::Dual;
-  using NonInteger = rrb::Dual;
-  using Nested = rrb::Dual;
-  using Literal = rrb::Dual;
+template <class T>
+struct NumTraits<rrb::DualT<T>> : NumTraits<double> {
+  using Real = rrb::DualT<T>;
+  using NonInteger = rrb::DualT<T>;
+  using Nested = rrb::DualT<T>;
+  using Literal = rrb::DualT<T>;
   enum {
     IsComplex = 0,
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 1,
-    ReadCost = 2,
-    AddCost = 2,
-    MulCost = 3
+    ReadCost = 2 * NumTraits<T>::ReadCost,
+    AddCost = 2 * NumTraits<T>::AddCost,
+    MulCost = 3 * NumTraits<T>::MulCost
   };
 };
 }  // namespace Eigen

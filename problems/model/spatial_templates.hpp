@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>  // cross products
 #include <cmath>
+#include <vector>
 
 #include "problems/model/spatial_chain.hpp"
 
@@ -261,6 +262,24 @@ void spatial_rnea_body(const SpatialChain& c, const Q& q, const QD& qd, const QD
     Rn.noalias() = ws.R[j] * nf;
     ws.ff[j - 1] += Rf;
     ws.fn[j - 1] += Rn + ws.p[j].cross(Rf);
+  }
+}
+
+// After spatial_kinematics: out_j = lambda . (J's column j), J the tip's geometric Jacobian (its
+// linear rows with lambda of 3, all six with lambda of 6). The linear part of column j is
+// sv_j + sw_j x p_tip (every spatial vector of the kinematics is at the world origin, so the tip
+// point moves at v + w x p_tip), the angular part sw_j.
+template <class S, class L>
+void spatial_jacobian_transpose_times(const SpatialChain& c, const SpatialWorkspaceT<S>& ws, const L& lambda,
+                                      std::vector<S>& out) {
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  const V3 l{S(lambda[0]), S(lambda[1]), S(lambda[2])};
+  const bool pose = lambda.size() == 6;
+  const V3 la = pose ? V3{S(lambda[3]), S(lambda[4]), S(lambda[5])} : V3::Zero();
+  for (std::size_t j = 0; j < c.bodies.size(); ++j) {
+    const V3 col = ws.sv[j] + ws.sw[j].cross(ws.p_tip);
+    out[j] = l.dot(col);
+    if (pose) out[j] += la.dot(ws.sw[j]);
   }
 }
 

@@ -66,8 +66,6 @@ Transcription::Transcription(const Problem& problem, int intervals, PathObjectiv
       jt_(problem.robot.dof()),
       djt_(problem.robot.dof(), problem.robot.dof()) {
   if (intervals < 0) throw std::invalid_argument("the number of intervals must be >= 0");
-  if (exact_hessian && !model_->planar())
-    throw std::invalid_argument("the exact Hessian is implemented for planar chains only (use L-BFGS)");
   std::vector<int> seg;  // first node of every segment, then the last node
   t_ = make_grid(problem, intervals, seg);
   const int N = static_cast<int>(t_.size()) - 1;

@@ -61,12 +61,13 @@
 // through TranscriptionModel; the tracking rows use the residual's Jacobian (J itself for the tip
 // point; the orientation rows' closed form in transcription_model.hpp). The Jacobian's structure is
 // declared once. The Hessian of the Lagrangian is left to L-BFGS by default; with exact_hessian
-// (planar chains only: the constructor throws on a spatial arm, whose templates would need a
-// hyper-dual scalar with Eigen's traits) it is computed by forward-over-forward differentiation
-// (a two-direction hyper-dual number) of the same recursions, its lower-triangle structure declared
-// once: per torque point the (3n x 3n) Hessian of w^T tau(q, qd, qdd), w the multipliers over the
-// limits, mapped onto the point's nodes through the (linear) stencils; per tracking row and
-// continuity row the Hessians in q of f(q) and of J(q)^T lambda_b, and the q-lambda_b cross terms.
+// it is computed by forward-over-forward differentiation of the same recursions (TranscriptionModel:
+// hyper-dual numbers on the planar chain, nested duals through the spatial templates), its
+// lower-triangle structure declared once: per torque point the (3n x 3n) Hessian of
+// w^T tau(q, qd, qdd), w the multipliers over the limits, mapped onto the point's nodes through the
+// (linear) stencils; per node the Hessian in q of lambda_k^T r(q_k, t_k) (m rows, the pose's
+// orientation rows included); per breakpoint that of J(q)^T lambda_b against the continuity rows'
+// multipliers, and the q-lambda_b cross terms.
 #pragma once
 
 #include <memory>
@@ -89,7 +90,7 @@ class Transcription {
  public:
   // intervals: N (>= 1), or 0 for one interval per problem dt. The problem must outlive this.
   // exact_hessian: also declare and evaluate the exact Hessian of the Lagrangian (nlp() then carries
-  // it, so Ipopt uses it instead of L-BFGS); planar chains only (std::invalid_argument otherwise).
+  // it, so Ipopt uses it instead of L-BFGS).
   Transcription(const Problem& problem, int intervals, PathObjective objective, bool exact_hessian = false);
 
   const Problem& problem() const { return *p_; }
@@ -157,7 +158,7 @@ class Transcription {
     int lambda = 0;         // first of its m variables
     int row = 0, jac = 0;
     std::vector<int> hess_qq;  // exact Hessian: n x n node block (-1: upper triangle)
-    std::vector<int> hess_lq;  // exact Hessian: 2 x n (lambda_b, q_b) values, row-major (planar: m = 2)
+    std::vector<int> hess_lq;  // exact Hessian: m x n (lambda_b, q_b) values, row-major
   };
 
   int var(int node) const { return (node - 1) * n_; }  // first variable of q_node (node >= 1)

@@ -1,27 +1,21 @@
 // The exact Hessian of the Lagrangian (transcription.hpp, "Derivatives"): its structure and values,
-// by hyper-dual passes over the planar chain's recursions (planar_chain_derivatives.hpp). The
-// spatial chain has none (the constructor refuses exact_hessian there).
+// from the model's second derivatives (TranscriptionModel: hyper-dual passes over the planar
+// chain's recursions, nested duals through the spatial templates) mapped onto the variables.
 #include <map>
 
-#include "problems/model/planar_chain_derivatives.hpp"
 #include "solvers/kernels/transcription.hpp"
 
 namespace rrb {
 
-// The buffers of the differentiated recursions, sized once per transcription.
+// The buffers of the Hessian's assembly, sized once per transcription.
 struct Transcription::AdBuffers {
-  explicit AdBuffers(int n)
-      : ne(n), ne2(n), jt(n), jt2(n), H(3 * n, 3 * n), Hq(n, n), D0(n, n), D1(n, n), w(n), mu(n) {}
-  NeBuffers<Dual> ne;
-  NeBuffers<HDual> ne2;
-  JtBuffers<Dual> jt;
-  JtBuffers<HDual> jt2;
-  MatrixXd H, Hq, D0, D1;
-  VectorXd w, mu;
+  explicit AdBuffers(int n, int m) : H(3 * n, 3 * n), Hq(n, n), D(n, n), w(n), mu(n), e(m) {}
+  MatrixXd H, Hq, D;
+  VectorXd w, mu, e;
 };
 
 void Transcription::build_hessian_structure() {
-  ad_ = std::make_shared<AdBuffers>(n_);
+  ad_ = std::make_shared<AdBuffers>(n_, m_);
   std::map<std::pair<int, int>, int> index;
   auto slot = [&](int r, int c) {  // r >= c
     const auto [it, fresh] = index.try_emplace({r, c}, static_cast<int>(hstructure_.size()));
@@ -43,7 +37,7 @@ void Transcription::build_hessian_structure() {
     c.hess_qq.clear();
     c.hess_lq.clear();
     block(c.node, c.node, c.hess_qq);
-    for (int r = 0; r < 2; ++r)
+    for (int r = 0; r < m_; ++r)
       for (int j = 0; j < n_; ++j) c.hess_lq.push_back(slot(c.lambda + r, var(c.node) + j));
   }
   for (TorquePoint& e : points_) {
@@ -70,60 +64,48 @@ void Transcription::hessian_values(const VectorXd& x, double obj_factor, const V
   if (hstructure_.empty() || !ad_) return;
   fill_q(x, q_);
   AdBuffers& ad = *ad_;
-  const PlanarChain& ch = *p_->robot.planar();
+  const TranscriptionModel& model = *model_;
   auto add_block = [&](const std::vector<int>& idx, const MatrixXd& B) {
     for (int i = 0; i < n_; ++i)
       for (int j = 0; j < n_; ++j)
         if (const int s = idx[static_cast<std::size_t>(i * n_ + j)]; s >= 0) v[s] += B(i, j);
   };
-  // Hq = the Hessian in q of lx * tip_x + ly * tip_y + sum_i mu_i (J(q)^T lb)_i at q_node (one
-  // hyper-dual pass per lower entry; the tip is the last of the recursion's positions).
-  auto kinematic_hessian = [&](int node, double lx, double ly, const VectorXd* mu, const Vector2d& lb) {
-    JtBuffers<HDual>& b = ad.jt2;
-    for (int r = 0; r < n_; ++r)
-      for (int p = r; p < n_; ++p) {
-        for (int i = 0; i < n_; ++i) b.q[i] = {q_(i, node), i == p ? 1.0 : 0.0, i == r ? 1.0 : 0.0, 0.0};
-        jacobian_transpose_times(ch, b.q, lb, b.px, b.py, b.out);
-        double h = lx * b.px[n_].ab + ly * b.py[n_].ab;
-        if (mu)
-          for (int i = 0; i < n_; ++i) h += (*mu)[i] * b.out[i].ab;
-        ad.Hq(p, r) = ad.Hq(r, p) = h;
-      }
-  };
   const int N = intervals();
   for (int k = 1; k <= N; ++k) {
-    const double lx = lambda[2 * (k - 1)], ly = lambda[2 * (k - 1) + 1];
-    if (lx == 0.0 && ly == 0.0) continue;
-    kinematic_hessian(k, lx, ly, nullptr, Vector2d::Zero());
+    const auto lk = lambda.segment(m_ * (k - 1), m_);
+    if (lk.isZero(0.0)) continue;
+    model.residual_hessian(q_.col(k), des_[static_cast<std::size_t>(k)], lk, ad.Hq);
     add_block(hess_track_[static_cast<std::size_t>(k)], ad.Hq);
   }
   for (const Continuity& c : cont_) {
     // g = qd^- - qd^+ - J(q_b)^T lambda_b: only the last term is nonlinear.
     ad.mu = -lambda.segment(c.row, n_);
-    const Vector2d lb = x.segment(c.lambda, 2);
-    kinematic_hessian(c.node, 0.0, 0.0, &ad.mu, lb);
+    const auto lb = x.segment(c.lambda, m_);
+    model.jt_hessian(q_.col(c.node), ad.mu, lb, ad.Hq);
     add_block(c.hess_qq, ad.Hq);
     // d^2 / d lambda_r d q_j of mu^T J^T lambda_b = sum_i mu_i d J_{r,i} / d q_j.
-    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(1.0, 0.0), ad.D0, ad.jt);
-    jacobian_transpose_derivative(ch, q_.col(c.node), Vector2d(0.0, 1.0), ad.D1, ad.jt);
-    for (int j = 0; j < n_; ++j) {
-      v[c.hess_lq[static_cast<std::size_t>(j)]] += ad.mu.dot(ad.D0.col(j));
-      v[c.hess_lq[static_cast<std::size_t>(n_ + j)]] += ad.mu.dot(ad.D1.col(j));
+    for (int r = 0; r < m_; ++r) {
+      ad.e.setZero();
+      ad.e[r] = 1.0;
+      model.jt_derivative(q_.col(c.node), ad.e, ad.D);
+      for (int j = 0; j < n_; ++j) v[c.hess_lq[static_cast<std::size_t>(r * n_ + j)]] += ad.mu.dot(ad.D.col(j));
     }
   }
   const bool peak = objective_ == PathObjective::peak;
+  const VectorXd& tau_max = p_->robot.tau_max();
+  const VectorXd& tau_min = p_->robot.tau_min();
   for (const TorquePoint& e : points_) {
     // The rows' multipliers over the limits: lambda^T g = w^T tau + (terms linear in s or u).
     bool any = false;
     for (int i = 0; i < n_; ++i) {
-      ad.w[i] = lambda[e.row + i] / ch.tau_max[i];
-      if (peak) ad.w[i] += lambda[e.row + n_ + i] / -ch.tau_min[i];
+      ad.w[i] = lambda[e.row + i] / tau_max[i];
+      if (peak) ad.w[i] += lambda[e.row + n_ + i] / -tau_min[i];
       any = any || ad.w[i] != 0.0;
     }
     if (!any) continue;
     apply(e.qd, q_, qd_);
     apply(e.qdd, q_, qdd_);
-    weighted_dynamics_hessian(ch, q_.col(e.node), qd_, qdd_, ad.w, ad.H, ad.ne2);
+    model.torque_hessian(q_.col(e.node), qd_, qdd_, ad.w, ad.H);
     // z = C x_cols with z_A = c_A[m] q_m, A in (q, qd, qdd): H_cols(ma ja, mb jb) = sum_AB cA cB H_z.
     const std::size_t cols = e.cols.size();
     const std::vector<double>* c[3] = {&e.cq, &e.cqd, &e.cqdd};
@@ -150,7 +132,7 @@ void Transcription::hessian_values(const VectorXd& x, double obj_factor, const V
     std::size_t k = 0;
     for (const TorquePoint& e : points_)
       for (int i = 0; i < n_; ++i, ++k)
-        v[hess_u_[k]] += obj_factor * 2.0 * std::pow(ch.tau_max[i] / limit(i, x[e.u + i]), 2);
+        v[hess_u_[k]] += obj_factor * 2.0 * std::pow(tau_max[i] / limit(i, x[e.u + i]), 2);
   }
 }
 

@@ -15,23 +15,6 @@ namespace {
 
 using VectorXdual = Eigen::Matrix<Dual, Eigen::Dynamic, 1>;
 
-// out_j = lambda . (J's column j): its linear part sv_j + sw_j x p_tip (every spatial vector of
-// the kinematics is at the world origin, so the tip point moves at v + w x p_tip), and with a pose
-// task (lambda of 6) its angular part sw_j.
-template <class S>
-void spatial_jt_times(const SpatialChain& c, const SpatialWorkspaceT<S>& ws, const Ref<const VectorXd>& lambda,
-                      std::vector<S>& out) {
-  using V3 = Eigen::Matrix<S, 3, 1>;
-  const V3 l{S(lambda[0]), S(lambda[1]), S(lambda[2])};
-  const bool pose = lambda.size() == 6;
-  const V3 la = pose ? V3{S(lambda[3]), S(lambda[4]), S(lambda[5])} : V3::Zero();
-  for (std::size_t j = 0; j < c.bodies.size(); ++j) {
-    const V3 col = ws.sv[j] + ws.sw[j].cross(ws.p_tip);
-    out[j] = l.dot(col);
-    if (pose) out[j] += la.dot(ws.sw[j]);
-  }
-}
-
 // 1/2 vee(E - E^T): for a rotation E by angle a about the unit axis k, sin(a) k.
 Eigen::Vector3d skew_vee(const Eigen::Matrix3d& E) {
   return 0.5 * Eigen::Vector3d(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
@@ -200,7 +183,7 @@ void TranscriptionModel::jt_derivative(const Ref<const VectorXd>& q, const Ref<c
   for (int j = 0; j < n_; ++j) {
     for (int i = 0; i < n_; ++i) b.q[i] = Dual(q[i], i == j ? 1.0 : 0.0);
     spatial_kinematics(*spatial_, b.q, *b.dual);
-    spatial_jt_times(*spatial_, *b.dual, lambda, b.out);
+    spatial_jacobian_transpose_times(*spatial_, *b.dual, lambda, b.out);
     for (int i = 0; i < n_; ++i) d(i, j) = b.out[static_cast<std::size_t>(i)].d;
   }
 }

@@ -9,7 +9,10 @@
 // model's functions, d tau / d (q, qd) from the body-coordinate Newton-Euler template
 // (problems/model/spatial_templates.hpp) on Dual, one pass per direction, d tau / d qdd = M(q) by
 // the composite-rigid-body algorithm, and d (J^T lambda) / d q from the kinematics template on Dual.
-// Second derivatives (the exact Hessian) exist for the planar chain only (planar() non-null).
+// Second derivatives (the exact Hessian, transcription_model_hessian.cpp): on the planar chain by
+// hyper-dual passes (HDual) over planar_chain_derivatives.hpp's recursions, on the spatial chain by
+// nested duals (Dual2, forward over forward) through the same templates as the first derivatives,
+// one pass per lower-triangle entry.
 //
 // Pose task (docs/methods.md, "Whole path"): the residual is the tip point's error (3 rows) over
 //   r_o(q, t) = 1/2 vee(E - E^T),  E = R_des(t)^T R(q)   (3 rows: sin(angle) times the unit axis of E),
@@ -60,12 +63,26 @@ class TranscriptionModel {
   // d (J(q)^T lambda) / d q (n x n), lambda: m.
   void jt_derivative(const Ref<const VectorXd>& q, const Ref<const VectorXd>& lambda, Ref<MatrixXd> d) const;
 
+  // Second derivatives. The Hessian in q (n x n) of lambda^T r(q) against des, lambda: m.
+  void residual_hessian(const Ref<const VectorXd>& q, const PathPoint& des, const Ref<const VectorXd>& lambda,
+                        Ref<MatrixXd> H) const;
+  // The Hessian in q (n x n) of mu^T J(q)^T lb, mu: n, lb: m.
+  void jt_hessian(const Ref<const VectorXd>& q, const Ref<const VectorXd>& mu, const Ref<const VectorXd>& lb,
+                  Ref<MatrixXd> H) const;
+  // The Hessian (3n x 3n) of w^T tau(q, qd, qdd) in z = (q, qd, qdd), w: n. Its (qd, qdd) and
+  // (qdd, qdd) blocks are zero (tau = M(q) qdd + h(q, qd)).
+  void torque_hessian(const Ref<const VectorXd>& q, const Ref<const VectorXd>& qd, const Ref<const VectorXd>& qdd,
+                      const Ref<const VectorXd>& w, Ref<MatrixXd> H) const;
+
  private:
   struct Buffers;  // transcription_model.cpp
+  struct SecondBuffers;  // transcription_model_hessian.cpp, made at the first second derivative
+  SecondBuffers& second() const;
   const PlanarChain* planar_ = nullptr;
   const SpatialChain* spatial_ = nullptr;
   int n_ = 0, m_ = 0;
   std::unique_ptr<Buffers> b_;
+  mutable std::shared_ptr<SecondBuffers> b2_;
 };
 
 }  // namespace rrb
