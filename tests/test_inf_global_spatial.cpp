@@ -1,7 +1,8 @@
 // The whole-path transcription on the spatial arms (position task, m = 3): its constraint Jacobian
 // and gradient against central finite differences on the Panda (a two-piece path, so that the
 // breakpoint's continuity rows and their 3 multipliers are in), the 3-D projection onto the path
-// that the initialisation uses, the exact Hessian refused there, and ipopt-inf-global /
+// that the initialisation uses, the exact Hessian against differences of the Lagrangian's gradient
+// on both arms and against L-BFGS's optimum, and ipopt-inf-global /
 // ipopt-l2-global on a short Panda path: each optimum tracks the path, and its minimised measure is
 // no higher than that of hs-pinv's positions on the same grid.
 #include <gtest/gtest.h>
@@ -28,9 +29,10 @@ nlohmann::json run(const Problem& p, const std::string& method, const OptionText
   return run_to_json(execute_run(p, MethodSpec{method, method, options}, RolloutOptions{}));
 }
 
-// panda-line over `duration` with the given time law (bang-bang: two pieces, a breakpoint in the middle).
-Problem short_panda(double duration, TimeLaw law) {
-  Problem p = load_catalogue_problem("panda-line");
+// A catalogue arm's line over `duration` with the given time law (bang-bang: two pieces, a
+// breakpoint in the middle).
+Problem short_arm(const std::string& name, double duration, TimeLaw law) {
+  Problem p = load_catalogue_problem(name);
   const PathPoint a = p.path->eval(0.0), b = p.path->eval(p.duration);
   // A shorter line (a quarter of the catalogue's), so that the short duration stays gentle.
   const PointVector end = a.x + 0.25 * (b.x - a.x);
@@ -38,6 +40,7 @@ Problem short_panda(double duration, TimeLaw law) {
   p.duration = duration;
   return p;
 }
+Problem short_panda(double duration, TimeLaw law) { return short_arm("panda-line", duration, law); }
 
 using testing::hs_pinv_positions;
 
@@ -53,14 +56,7 @@ TEST(InfGlobalSpatial, ConstraintJacobianAndGradientMatchCentralDifferences) {
     const int tracking = 3 * N, continuity = n;
     const int torque_rows = (obj == PathObjective::peak ? 2 : 1) * n * tr.torque_points();
     EXPECT_EQ(tr.num_constraints(), tracking + continuity + torque_rows);
-    // Positions off the path and moving (nonzero velocities and accelerations), lambda_b random.
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(-0.2, 0.2);
-    MatrixXd q(n, N + 1);
-    for (int k = 0; k <= N; ++k)
-      for (int j = 0; j < n; ++j) q(j, k) = p.q0[j] + 0.3 * std::sin(0.7 * k + j) + u(rng);
-    VectorXd x = tr.pack(q);
-    for (int i = N * n; i < N * n + 3; ++i) x[i] += u(rng);
+    const VectorXd x = testing::moving_off_path_start(p, tr);
     const NlpProblem nlp = tr.nlp();
     EXPECT_TRUE(nlp.hessian_structure.empty());
     const testing::FdCheck c = testing::check_derivatives(tr, x);
@@ -92,12 +88,71 @@ TEST(InfGlobalSpatial, ProjectionPutsTheArmTipOnA3dPoint) {
   }
 }
 
-TEST(InfGlobalSpatial, ExactHessianIsPlanarOnly) {
-  const Problem p = short_panda(0.6, TimeLaw::quintic);
-  EXPECT_THROW(Transcription(p, 8, PathObjective::peak, true), std::invalid_argument);
-  const nlohmann::json r = run(p, "ipopt-inf-global", {{"nodes", "8"}, {"hessian", "exact"}, {"init", "none"}});
-  EXPECT_EQ(r.at("status"), "solver_error");
-  EXPECT_NE(r.at("message").get<std::string>().find("planar chains only"), std::string::npos) << r.at("message");
+// The exact Hessian (nested duals through the spatial templates) against central differences of
+// the Lagrangian's gradient, on both arms, both objectives, at a moving off-path start with random
+// multipliers; the two-piece path puts a breakpoint's continuity rows in.
+TEST(InfGlobalSpatial, ExactHessianMatchesCentralDifferencesOfTheLagrangianGradient) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (const char* arm : {"panda-line", "iiwa-line"}) {
+    const Problem p = short_arm(arm, 0.6, TimeLaw::bang_bang);
+    for (PathObjective obj : {PathObjective::peak, PathObjective::sum_squares}) {
+      const std::string what = std::string(arm) + (obj == PathObjective::peak ? " peak" : " sum-squares");
+      const Transcription tr(p, 6, obj, true);
+      ASSERT_EQ(tr.breakpoints(), 1) << what;
+      const VectorXd x = testing::moving_off_path_start(p, tr);
+      VectorXd lambda(tr.num_constraints());
+      for (Eigen::Index i = 0; i < lambda.size(); ++i) lambda[i] = noise(rng);
+      const testing::HessianCheck h = testing::check_hessian(tr, x, lambda, 0.7);
+      EXPECT_GT(h.entries, 0u) << what;
+      EXPECT_LT(h.max_rel_error, 1e-5) << what;
+      EXPECT_LT(h.max_outside, 1e-6) << what << ": a non-zero outside the declared structure";
+      std::cout << what << ": exact Hessian, " << h.entries << " entries, max relative error " << h.max_rel_error
+                << ", largest outside " << h.max_outside << "\n";
+    }
+  }
+}
+
+// hessian=exact changes the path Ipopt takes, not the programme. On a short Panda path the peak
+// optimum is the one L-BFGS reaches (both to tol). The sum of squares is where L-BFGS stops at
+// Ipopt's acceptable level, above the exact Hessian's optimum; hessian=auto then turns to the exact
+// Hessian (event hessian_fallback) and returns its optimum.
+TEST(InfGlobalSpatial, ExactHessianReachesTheOptimumWhereLbfgsStopsShort) {
+  const Problem p = short_arm("panda-line", 0.6, TimeLaw::bang_bang);
+  const OptionText common{{"nodes", "16"}, {"mesh_check", "false"}, {"init", "hs-pinv"}};
+  const auto with = [&](const char* method, const char* hessian) {
+    OptionText o = common;
+    o["hessian"] = hessian;
+    const nlohmann::json r = run(p, method, o);
+    EXPECT_EQ(r.at("status"), "ok") << method << " " << hessian << ": " << r.at("message");
+    std::cout << method << " hessian=" << hessian << ": " << r.at("counters").at("objective") << " in "
+              << r.at("counters").at("ipopt_iterations") << " iterations (" << r.at("message").get<std::string>()
+              << ")\n";
+    return r;
+  };
+  const auto objective = [](const nlohmann::json& r) { return r.at("counters").at("objective").get<double>(); };
+  const nlohmann::json pl = with("ipopt-inf-global", "lbfgs"), pe = with("ipopt-inf-global", "exact");
+  EXPECT_EQ(pe.at("counters").at("hessian"), "exact");
+  EXPECT_EQ(pl.at("message"), "Ipopt: Solve_Succeeded");
+  EXPECT_EQ(pe.at("message"), "Ipopt: Solve_Succeeded");
+  EXPECT_NEAR(objective(pe), objective(pl), 1e-5 * objective(pl));
+
+  const nlohmann::json sl = with("ipopt-l2-global", "lbfgs"), se = with("ipopt-l2-global", "exact"),
+                       sa = with("ipopt-l2-global", "auto");
+  EXPECT_EQ(sl.at("message"), "Ipopt: Solved_To_Acceptable_Level");
+  EXPECT_EQ(se.at("message"), "Ipopt: Solve_Succeeded");
+  EXPECT_LT(objective(se), objective(sl));
+  EXPECT_EQ(sa.at("counters").at("hessian"), "exact");
+  EXPECT_NEAR(objective(sa), objective(se), 1e-6 * objective(se));
+  bool fell_back = false;
+  for (const nlohmann::json& e : sa.at("events"))
+    if (e.at("type") == "hessian_fallback") {
+      fell_back = true;
+      EXPECT_EQ(e.at("data").at("lbfgs_message"), "Solved_To_Acceptable_Level");
+    }
+  EXPECT_TRUE(fell_back);
+  for (const nlohmann::json* r : {&pe, &se})
+    EXPECT_LT(r->at("counters").at("node_path_error_max").get<double>(), 1e-7);
 }
 
 // Both optima on a short two-piece Panda path: ok, on the path at the nodes, within the joint
@@ -114,7 +169,7 @@ TEST(InfGlobalSpatial, OptimaTrackThePathAndBeatHsPinv) {
     const nlohmann::json r = run(p, method, {{"nodes", std::to_string(N)}, {"mesh_check", "false"}});
     ASSERT_EQ(r.at("status"), "ok") << method << ": " << r.at("message");
     const nlohmann::json& c = r.at("counters");
-    EXPECT_EQ(c.at("hessian"), "lbfgs");
+    std::cout << method << ": Hessian " << c.at("hessian").get<std::string>() << "\n";
     EXPECT_LT(c.at("node_path_error_max").get<double>(), 1e-7) << method;
     EXPECT_EQ(r.at("summary").at("joint_limit_nodes").get<int>(), 0) << method;
     const double pk = c.at("peak_all_points").get<double>();

@@ -232,6 +232,7 @@ IpoptOutcome IpoptSolver::solve(const NlpProblem& problem) {
   const auto [status, words] = map_status(s);
   out.status = status;
   out.message = words;
+  out.acceptable = s == Ipopt::Solved_To_Acceptable_Level;
   if (s == Ipopt::User_Requested_Stop && t.stopped) {
     out.status = Status::solver_error;
     out.message = "interrupted (User_Requested_Stop)";

@@ -67,6 +67,7 @@ struct IpoptOutcome {
   double constraint_violation = 0.0;  // max |g - clamp(g, g_lo, g_hi)| at the solution
   Eigen::VectorXd x;                  // the final point
   bool interrupted = false;           // ended because settings.stop read true
+  bool acceptable = false;            // ok at Ipopt's acceptable level (Solved_To_Acceptable_Level), not at tol
 };
 
 // One Ipopt application, configured once and reused for many solves (per-step use needs that).

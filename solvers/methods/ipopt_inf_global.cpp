@@ -8,11 +8,11 @@
 // is still accepted). The grid, the difference scheme (second order everywhere, one-sided at the
 // ends and at path breakpoints, which are always nodes) and the derivatives are in transcription.hpp.
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
-// (auto) L-BFGS, and where it has not converged within lbfgs_iterations, the exact Hessian from
-// the same start. Why, and how the two compare: docs/performance-inf-global.md. The exact
-// Hessian is the planar chain's only: on a spatial arm (position task, m = 3, or pose task, m = 6:
-// the tip point's 3 rows and 3 orientation rows, transcription_model.hpp) hessian=exact is refused
-// and auto is L-BFGS alone, capped at max_iter. The optimum
+// (auto) L-BFGS, and where it has not converged to tol within lbfgs_iterations (not converged, or
+// only to Ipopt's acceptable level), the exact Hessian from
+// the same start, on a planar chain or a spatial arm (position task, m = 3, or pose task, m = 6:
+// the tip point's 3 rows and 3 orientation rows, transcription_model.hpp). Why, and how the two
+// compare: docs/performance-inf-global.md. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
 // errors).
@@ -204,15 +204,6 @@ class WholePathIpopt {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     PathResult res;
-    // The exact Hessian's second derivatives are the planar model's: a spatial arm is L-BFGS only.
-    const bool exact_available = p.robot.planar() != nullptr;
-    if (options_.hessian == HessianKind::exact && !exact_available) {
-      res.status = Status::solver_error;
-      res.message = std::string(name_) +
-                    ": hessian=exact is implemented for planar chains only; use hessian=lbfgs "
-                    "or auto (L-BFGS alone on a spatial arm)";
-      return res;
-    }
     // Between the stages of the set-up, and at every Ipopt iteration: the run's stop and limit.
     const auto stopped = [&] { return context.stop && context.stop->load(); };
     const auto left_s = [&] {  // of the time limit; > 0 (0 would mean none)
@@ -333,23 +324,20 @@ class WholePathIpopt {
       return solver.solve(q);
     };
     std::string hessian_used = options_.hessian == HessianKind::exact ? "exact" : "lbfgs";
-    // auto caps L-BFGS at lbfgs_iterations before the exact Hessian takes over; without an exact
-    // Hessian (a spatial arm) L-BFGS has the whole max_iter.
-    const int first_cap = options_.hessian == HessianKind::automatic && exact_available
+    // auto caps L-BFGS at lbfgs_iterations before the exact Hessian takes over.
+    const int first_cap = options_.hessian == HessianKind::automatic
                               ? std::min(options_.max_iter, options_.lbfgs_iterations)
                               : options_.max_iter;
     IpoptOutcome out = solve_with(*tr, first_cap);
     int iterations = out.iterations;
-    // auto: L-BFGS did not converge within its share of iterations (a backend failure, the time
-    // limit or an interrupt end the solve as they are): the exact Hessian from the same start.
-    const bool fallback_wanted = options_.hessian == HessianKind::automatic && out.status != Status::ok &&
-                                 out.status != Status::time_limit && !out.interrupted && !stopped() && !out_of_time();
-    if (fallback_wanted && !exact_available)
-      res.events.push_back(
-          {0.0,
-           "hessian_fallback_unavailable",
-           {{"lbfgs_status", std::string(to_string(out.status))}, {"lbfgs_iterations", out.iterations}}});
-    if (fallback_wanted && exact_available) {
+    // auto: L-BFGS did not converge within its share of iterations, or stopped at Ipopt's acceptable
+    // level only, which with L-BFGS can be far from the optimum (7 % above it on a short Panda
+    // line, tests/test_inf_global_spatial.cpp): the exact Hessian from the same start. A backend
+    // failure, the time limit or an interrupt end the solve as they are.
+    const bool fallback_wanted = options_.hessian == HessianKind::automatic &&
+                                 (out.status != Status::ok || out.acceptable) && out.status != Status::time_limit &&
+                                 !out.interrupted && !stopped() && !out_of_time();
+    if (fallback_wanted) {
       res.events.push_back({0.0,
                             "hessian_fallback",
                             {{"lbfgs_status", std::string(to_string(out.status))},
@@ -387,9 +375,6 @@ class WholePathIpopt {
 
     res.status = out.status;
     res.message = "Ipopt: " + out.message;
-    if (fallback_wanted && !exact_available)
-      res.message += " (L-BFGS stopped without converging after " + std::to_string(out.iterations) +
-                     " iterations; the exact-Hessian fallback is implemented for planar chains only)";
     if (out.status == Status::time_limit && context.time_limit_s > 0.0)  // Ipopt had what was left of it
       res.message = "the time limit of " + format_number(context.time_limit_s) + " s was reached in the solve (" +
                     res.message + ")";
