@@ -9,8 +9,8 @@
 // ends and at path breakpoints, which are always nodes) and the derivatives are in transcription.hpp.
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
 // (auto) L-BFGS, and where it has not converged to tol within lbfgs_iterations (not converged, or
-// only to Ipopt's acceptable level), the exact Hessian from
-// the same start, on a planar chain or a spatial arm (position task, m = 3, or pose task, m = 6:
+// only to Ipopt's acceptable level), the exact Hessian from the same start (an acceptable L-BFGS
+// answer stands if the exact Hessian's is not ok or not lower), on a planar chain or a spatial arm (position task, m = 3, or pose task, m = 6:
 // the tip point's 3 rows and 3 orientation rows, transcription_model.hpp). Why, and how the two
 // compare: docs/performance-inf-global.md. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
@@ -346,10 +346,25 @@ class WholePathIpopt {
                              {"lbfgs_objective", out.objective}}});
       std::unique_ptr<Transcription> exact = transcribe(true);
       if (!exact) return res;
+      IpoptOutcome lbfgs_out = std::move(out);
+      std::unique_ptr<Transcription> lbfgs_tr = std::move(tr);
       tr = std::move(exact);
       out = solve_with(*tr, options_.max_iter);
       iterations += out.iterations;
       hessian_used = "exact";
+      // An acceptable-level L-BFGS answer stands where the exact Hessian does no better: it can stop
+      // at a worse stationary point (chain-4-gravity's sum of squares, docs/performance-inf-global.md).
+      if (lbfgs_out.status == Status::ok && (out.status != Status::ok || out.objective > lbfgs_out.objective)) {
+        res.events.push_back({0.0,
+                              "hessian_fallback_discarded",
+                              {{"exact_status", std::string(to_string(out.status))},
+                               {"exact_message", out.message},
+                               {"exact_iterations", out.iterations},
+                               {"exact_objective", out.objective}}});
+        out = std::move(lbfgs_out);
+        tr = std::move(lbfgs_tr);
+        hessian_used = "lbfgs";
+      }
     }
 
     // auto: the solve from the best start did not converge (the time limit and an interrupt end it as
