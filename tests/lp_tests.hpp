@@ -1,6 +1,6 @@
 // Shared by lp-inf-local's tests (test_lp_inf_local.cpp, test_lp_warm_start.cpp,
-// test_lp_cold_start.cpp): a method made and reset, one evaluation, the checks every answer must
-// pass, and the catalogue problems they run on.
+// test_lp_cold_start.cpp): the checks every answer must pass, and the catalogue problems they run
+// on (a method made and reset, and one evaluation: local_method_tests.hpp).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -9,28 +9,12 @@
 #include <cmath>
 #include <string>
 
+#include "local_method_tests.hpp"
 #include "random_states.hpp"
 #include "solvers/method.hpp"
 #include "solvers/stage.hpp"
 
 namespace rrb::testing {
-
-inline MadeMethod make(const std::string& name, const Problem& p, const OptionText& opts = {}) {
-  MadeMethod m = method_registry().make(name, opts);
-  m.method->reset(p);
-  return m;
-}
-
-struct Evaluated {
-  StepResult result;
-  VectorXd qdd, tau;
-};
-inline Evaluated evaluate(LocalMethod& m, const StageData& s) {
-  const auto n = s.M.rows();
-  Evaluated e{{}, VectorXd::Zero(n), VectorXd::Zero(n)};
-  e.result = m.evaluate(s, e.qdd, e.tau);
-  return e;
-}
 
 // Checks what every answer must satisfy and returns its peak |tau'|.
 inline double checked_peak(const Problem& p, const StageData& s, const Evaluated& e, const std::string& what) {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "problems/io/problem_file.hpp"
+#include "local_method_tests.hpp"
 #include "random_states.hpp"
 #include "solvers/backends/nlopt_adapter.hpp"
 #include "solvers/method.hpp"
@@ -27,6 +28,9 @@
 namespace rrb {
 namespace {
 
+using rrb::testing::evaluate;
+using rrb::testing::Evaluated;
+using rrb::testing::make;
 using rrb::testing::peak;
 using rrb::testing::RandomStates;
 using rrb::testing::sigma_ratio;
@@ -34,23 +38,6 @@ using rrb::testing::sigma_ratio;
 using Eigen::Vector3d;
 
 const char* const kInf[] = {"ipopt-inf-local", "nlopt-inf-local"};
-
-MadeMethod make(const std::string& name, const Problem& p, const OptionText& opts = {}) {
-  MadeMethod m = method_registry().make(name, opts);
-  m.method->reset(p);
-  return m;
-}
-
-struct Evaluated {
-  StepResult result;
-  VectorXd qdd, tau;
-};
-Evaluated evaluate(LocalMethod& m, const StageData& s) {
-  const auto n = s.M.rows();
-  Evaluated e{{}, VectorXd::Zero(n), VectorXd::Zero(n)};
-  e.result = m.evaluate(s, e.qdd, e.tau);
-  return e;
-}
 
 // Reference for n = 3: q_ddot = J^+ b + s z with z the unit null vector (cross product of J's rows);
 // the peak |tau'| is convex and piecewise linear in s. A dense scan brackets the minimum, a golden
