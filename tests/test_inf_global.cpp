@@ -120,6 +120,29 @@ TEST(InfGlobalTranscription, ExactHessianMatchesCentralDifferencesOfTheLagrangia
   RecordProperty("hessian_fd_max_relative_error", std::to_string(worst));
 }
 
+// intervals = 0 (the methods' default): N from the duration, max(100, ceil(T / 20 ms)), spread over
+// the path's pieces (each rounded to whole intervals), on every catalogue problem.
+TEST(InfGlobalTranscription, IntervalsFromTheDurationAreAtMost20msAndAtLeast100) {
+  EXPECT_EQ(intervals_for(0.9), 100);
+  EXPECT_EQ(intervals_for(2.0), 100);
+  EXPECT_EQ(intervals_for(3.0), 150);
+  EXPECT_EQ(intervals_for(10.0), 500);
+  for (const std::string& name : catalogue_names()) {
+    const Problem p = load_catalogue_problem(name);
+    const Transcription tr(p, 0, PathObjective::peak);
+    const std::vector<double>& t = tr.times();
+    double longest = 0.0;
+    for (std::size_t k = 1; k < t.size(); ++k) longest = std::max(longest, t[k] - t[k - 1]);
+    const int want = std::max(100, static_cast<int>(std::ceil(p.duration / 0.02 - 1e-9)));
+    // Each of the path's pieces rounds its share to whole intervals: at most half an interval each.
+    const int pieces = static_cast<int>(p.path->breaks().size()) + 1;
+    EXPECT_LE(std::abs(tr.intervals() - want), pieces) << name;
+    EXPECT_LE(longest, 0.02 * (1.0 + 0.5 * pieces / want) + 1e-12) << name << ": " << tr.intervals() << " intervals";
+    std::cout << name << ": T = " << p.duration << " s, " << tr.intervals() << " intervals, longest " << longest
+              << " s\n";
+  }
+}
+
 TEST(InfGlobalTranscription, GridHoldsTheBreakpointAndFormulasAreExactOnPolynomials) {
   Problem p = load_catalogue_problem("paper-3r");
   const Transcription tr(p, 20, PathObjective::peak);

@@ -26,7 +26,7 @@ std::vector<double> make_grid(const Problem& p, int intervals, std::vector<int>&
   segment_start.clear();
   for (std::size_t s = 0; s + 1 < cuts.size(); ++s) {
     const double a = cuts[s], len = cuts[s + 1] - a;
-    const double want = intervals > 0 ? static_cast<double>(intervals) * len / T : std::ceil(len / p.dt - 1e-6);
+    const double want = static_cast<double>(intervals > 0 ? intervals : intervals_for(T)) * len / T;
     const int K = std::max(3, static_cast<int>(std::lround(want)));
     segment_start.push_back(static_cast<int>(t.size()) - 1);
     for (int k = 1; k < K; ++k) t.push_back(a + len * k / K);
@@ -37,6 +37,10 @@ std::vector<double> make_grid(const Problem& p, int intervals, std::vector<int>&
 }
 
 }  // namespace
+
+int intervals_for(double duration) {
+  return std::max(kMinIntervals, static_cast<int>(std::ceil(duration / kMaxInterval - 1e-9)));
+}
 
 std::vector<int> Transcription::union_of(std::initializer_list<const Stencil*> stencils, int extra) {
   std::vector<int> u;

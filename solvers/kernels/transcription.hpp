@@ -4,7 +4,7 @@
 //
 // Grid. The path's breakpoints inside (0, duration) cut [0, duration] into segments, and every
 // segment gets its own uniform grid of K_s >= 3 intervals, K_s = round(N * length_s / duration)
-// (N = `intervals`; N = 0: one interval per problem dt). So every breakpoint is a node and no
+// (N = `intervals`; N = 0: chosen from the duration, intervals_for below). So every breakpoint is a node and no
 // difference formula reaches across one. With a single breakpoint at duration / 2 (the paper's path)
 // and N even this is the plain grid t_k = k T / N.
 //
@@ -86,9 +86,16 @@ enum class PathObjective {
   sum_squares  // min sum over torque points of |tau'|^2
 };
 
+// The grid's N chosen from the path's duration T: max(kMinIntervals, ceil(T / kMaxInterval)), so
+// that no interval is longer than 20 ms (where the peak optimum on panda-line moves by 4e-4 from N
+// to 2N) and short paths keep 100 (docs/performance-inf-global.md, "Intervals from the duration").
+inline constexpr int kMinIntervals = 100;
+inline constexpr double kMaxInterval = 0.02;  // s
+int intervals_for(double duration);
+
 class Transcription {
  public:
-  // intervals: N (>= 1), or 0 for one interval per problem dt. The problem must outlive this.
+  // intervals: N (>= 1), or 0 for intervals_for(duration). The problem must outlive this.
   // exact_hessian: also declare and evaluate the exact Hessian of the Lagrangian (nlp() then carries
   // it, so Ipopt uses it instead of L-BFGS).
   Transcription(const Problem& problem, int intervals, PathObjective objective, bool exact_hessian = false);

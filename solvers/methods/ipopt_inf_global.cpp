@@ -74,7 +74,7 @@ const ChoiceTable<HessianKind> kHessians{
 // 3000, mumps).
 struct WholePathOptions : IpoptOptions {
   WholePathOptions() : IpoptOptions{1e-8, 3000} {}
-  int nodes = 100;                               // N: intervals of the grid (N + 1 nodes); 0: one per problem dt
+  int nodes = 0;                                 // N: intervals of the grid (N + 1 nodes); 0: from the duration
   std::string init = "auto";                     // local method whose rollout starts the solve ("none": q0)
   double max_cpu_time = 600.0;                   // s, Ipopt max_cpu_time
   int print_level = 0;                           // Ipopt print_level (0: silent)
@@ -86,7 +86,7 @@ struct WholePathOptions : IpoptOptions {
   static void declare_shared(OptionBinder<O>& b) {
     b.integer("nodes", static_cast<int O::*>(&WholePathOptions::nodes),
               "intervals N of the grid (N + 1 nodes, every path breakpoint one of them, at least 3 per path "
-              "piece); 0: one interval per problem dt",
+              "piece); 0: from the path's duration, max(100, ceil(duration / 20 ms))",
               0, 100000);
     b.choice("init", static_cast<std::string O::*>(&WholePathOptions::init),
              "local method whose rollout initialises the solve (falls back to hs-pinv, then to q0 carried "
