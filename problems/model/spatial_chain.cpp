@@ -46,17 +46,22 @@ Vector6d tip_acceleration(const SpatialWorkspace& ws) {
 // bodies j..n-1 is the plain sum of their (m, h, I_O); F = I^c_j s_j and M_ij = s_i . F, i <= j.
 void crba(const SpatialChain& c, SpatialWorkspace& ws, Ref<MatrixXd> M) {
   const std::size_t n = c.bodies.size();
+  // The composite rotational inertia is held as three columns: a Matrix3d sum runs as packets
+  // [0,1], [2,3], ... and the product's load of column 1 ([3,4]) then stalled on store forwarding
+  // (a third of this function in `perf annotate`).
   double m = 0.0;
   Vector3d h = Vector3d::Zero();
-  Matrix3d I = Matrix3d::Zero();
+  Vector3d I0 = Vector3d::Zero(), I1 = Vector3d::Zero(), I2 = Vector3d::Zero();
   for (std::size_t j = n; j-- > 0;) {
     m += c.bodies[j].mass;
     h += ws.h[j];
-    I += ws.Io[j];
+    I0 += ws.Io[j].col(0);
+    I1 += ws.Io[j].col(1);
+    I2 += ws.Io[j].col(2);
     const Vector3d& sw = ws.sw[j];
     const Vector3d& sv = ws.sv[j];
     Vector3d Fn = h.cross(sv);
-    Fn.noalias() += I * sw;
+    Fn += I0 * sw[0] + I1 * sw[1] + I2 * sw[2];
     const Vector3d Ff = m * sv - h.cross(sw);
     const auto jj = static_cast<Eigen::Index>(j);
     for (std::size_t i = 0; i <= j; ++i) {

@@ -62,9 +62,15 @@ void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>&
   // then stay in registers.
   for (std::size_t i = 0; i < c.bodies.size(); ++i)
     if (c.bodies[i].type == SpatialJointType::revolute) sin_cos(S(q[static_cast<Eigen::Index>(i)]), ws.sq[i], ws.cq[i]);
-  M3 Rp = M3::Identity();
+  // The parent's rotation is read from ws.R, where it was written column by column, never copied
+  // into a local M3: Eigen copies a 3 x 3 as packets [0,1], [2,3], ..., and the next body's load of
+  // column 1 ([3,4]) then spans two stores still in flight, which stalls on store forwarding (24%
+  // of this function in `perf annotate` when Rp was a local copy).
+  const M3 identity = M3::Identity();
+  const M3* Rpp = &identity;
   V3 pp = V3::Zero();
   for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+    const M3& Rp = *Rpp;
     const SpatialBody& b = c.bodies[i];
     const auto k = static_cast<Eigen::Index>(i);
     M3 A;  // the joint frame in world axes, Rp E
@@ -90,7 +96,7 @@ void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>&
       ws.sw[i] = a;
       ws.sv[i] = p.cross(a);
     } else {
-      R = A;
+      for (int col = 0; col < 3; ++col) R.col(col) = A.col(col);  // by columns: see Rpp above
       p += a * q[k];
       ws.sw[i].setZero();
       ws.sv[i] = a;
@@ -114,9 +120,10 @@ void spatial_kinematics(const SpatialChain& c, const Q& q, SpatialWorkspaceT<S>&
         Io(r, col) = v;
         Io(col, r) = v;
       }
-    Rp = R;
+    Rpp = &R;
     pp = p;
   }
+  const M3& Rp = *Rpp;
   ws.R_tip.noalias() = Rp * c.tip_E.template cast<S>();
   ws.p_tip = pp;
   ws.p_tip.noalias() += Rp * c.tip_r.template cast<S>();
