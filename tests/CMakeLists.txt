@@ -60,5 +60,7 @@ rrb_add_test(test_bad_urdf test_bad_urdf.cpp)
 rrb_add_test(test_spatial_allocations test_spatial_allocations.cpp)
 # The methods on tasks of m rows and on the arms (the catalogue's spatial problems).
 rrb_add_test(test_spatial_methods test_spatial_methods.cpp)
+# Cholesky (solvers/kernels/linalg.hpp), the factorisation of M in the methods, against Eigen's LLT.
+rrb_add_test(test_linalg test_linalg.cpp)
 rrb_add_test(test_orientation test_orientation.cpp)
 rrb_add_test(test_paper_note test_paper_note.cpp)

@@ -9,6 +9,74 @@
 #include <Eigen/SVD>
 
 namespace rrb {
+
+namespace {
+
+// Cholesky of an N x N matrix whose lower triangle is in l (column-major), in place, through
+// A = W D^-1 W^T (the LDL^T form, W = L_unit D): the chain from one column to the next is then a
+// division and the trailing update, and the square roots, one per column, come after it,
+// independent of one another (with L = W D^-1/2 done column by column, every column waits for a
+// square root and then a division: twice the latency at N = 7).
+template <int N>
+bool cholesky_fixed(double* l) {
+  double inv[N];
+  for (int j = 0; j < N; ++j) {
+    const double* cj = l + j * N;
+    const double d = cj[j];
+    if (!(d > 0.0) || !(d <= std::numeric_limits<double>::max())) return false;
+    inv[j] = 1.0 / d;
+    for (int k = j + 1; k < N; ++k) {
+      double* const ck = l + k * N;
+      const double wk = cj[k] * inv[j];
+      for (int i = k; i < N; ++i) ck[i] -= cj[i] * wk;
+    }
+  }
+  for (int j = 0; j < N; ++j) {  // L = W D^-1/2
+    double* const cj = l + j * N;
+    const double r = std::sqrt(inv[j]);
+    for (int i = j; i < N; ++i) cj[i] *= r;
+  }
+  return true;
+}
+
+template <int N>
+bool cholesky_fixed(const Eigen::Ref<const Eigen::MatrixXd>& A, double* l) {
+  for (int j = 0; j < N; ++j)
+    for (int i = j; i < N; ++i) l[i + j * N] = A(i, j);
+  return cholesky_fixed<N>(l);
+}
+
+}  // namespace
+
+bool Cholesky::compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  double* const l = l_.data();
+  switch (l_.rows()) {
+    case 0:
+      return true;
+    case 1:
+      return cholesky_fixed<1>(A, l);
+    case 2:
+      return cholesky_fixed<2>(A, l);
+    case 3:
+      return cholesky_fixed<3>(A, l);
+    case 4:
+      return cholesky_fixed<4>(A, l);
+    case 5:
+      return cholesky_fixed<5>(A, l);
+    case 6:
+      return cholesky_fixed<6>(A, l);
+    case 7:
+      return cholesky_fixed<7>(A, l);
+    case 8:
+      return cholesky_fixed<8>(A, l);
+    default: {
+      l_ = A;
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(l_);  // in place, blocked
+      return llt.info() == Eigen::Success && l_.diagonal().allFinite();
+    }
+  }
+}
+
 namespace {
 
 // sigma_min / sigma_max of a 3 x 3 lower-triangular L without an iterative SVD (a JacobiSVD per

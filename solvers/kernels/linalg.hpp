@@ -1,11 +1,43 @@
 // Small linear-algebra pieces shared by methods; allocation-free on pre-sized buffers.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <cmath>
 
 namespace rrb {
+
+// Cholesky factorisation A = L L^T of a symmetric positive-definite n x n matrix (the inertia M of
+// a stage), on a buffer sized by resize(). Up to kFixed rows, a loop of compile-time size in place,
+// in the LDL^T order (linalg.cpp): Eigen 3.4's LLT<MatrixXd> is about twice as slow at a control
+// step's sizes (it copies the matrix, takes its L1 norm for rcond(), and its loop waits on a
+// square root and then a division per column). Larger matrices go to Eigen's blocked LLT, in
+// place. Only the lower triangle of A is read. The accessors mirror Eigen's LLT: matrixL(),
+// matrixU() as triangular views of the factor, solveInPlace().
+class Cholesky {
+ public:
+  static constexpr Eigen::Index kFixed = 8;
+  Cholesky() = default;
+  explicit Cholesky(int n) { resize(n); }
+  void resize(int n) { l_.setIdentity(n, n); }
+  // Factorises A (n x n, the size of resize()). False when A is not positive definite to the
+  // working precision: a pivot <= 0 or not finite (NaN in A included); the factor is then partial.
+  bool compute(const Eigen::Ref<const Eigen::MatrixXd>& A);
+  auto matrixL() const { return l_.triangularView<Eigen::Lower>(); }
+  auto matrixU() const { return l_.transpose().triangularView<Eigen::Upper>(); }
+  // B <- A^-1 B (n rows), after a successful compute().
+  template <class B>
+  void solveInPlace(B&& b) const {
+    matrixL().solveInPlace(b);
+    matrixU().solveInPlace(b);
+  }
+  // L on and below the diagonal; what is above it is unspecified.
+  const Eigen::MatrixXd& matrixLLT() const { return l_; }
+
+ private:
+  Eigen::MatrixXd l_;
+};
 
 // LQ factorisation of a full-row-rank m x n task Jacobian (m <= 6), J = L Q with L lower
 // triangular (m x m) and the rows of Q orthonormal, by Gram-Schmidt with one re-orthogonalisation
