@@ -21,7 +21,6 @@
 // (--benchmark_filter, --benchmark_repetitions: with repetitions the medians are used).
 #include <benchmark/benchmark.h>
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,9 +32,10 @@
 
 #include "bench/micro/lp_peers.hpp"
 #include "bench/run/runner.hpp"
-#include "problems/io/problem_file.hpp"
 #include "problems/io/generate.hpp"
+#include "problems/io/problem_file.hpp"
 #include "problems/load_measures.hpp"
+#include "solvers/kernels/linalg.hpp"
 #include "solvers/method.hpp"
 
 namespace rrb {
@@ -98,12 +98,13 @@ const std::vector<std::pair<Piece, std::string>> kPieces = {{Piece::J, "J"},
                                                             {Piece::stage, "evaluate_stage"},
                                                             {Piece::floor, "floor"}};
 
-// The Panda's floor: its one-pass stage (M, h, J, J_dot q_dot) and the LLT of M.
+// The Panda's floor: its one-pass stage (M, h, J, J_dot q_dot) and the Cholesky factor of M (the
+// methods' Cholesky, solvers/kernels/linalg.hpp).
 void bm_panda_floor(benchmark::State& state) {
   const Case& c = case_for(kPanda);
   RobotWorkspace ws(c.p.robot);
   StageData s(c.p);
-  Eigen::LLT<MatrixXd> llt(c.p.robot.dof());
+  Cholesky llt(c.p.robot.dof());
   for (auto _ : state) {
     evaluate_stage(c.p, c.t, c.piece, c.q, c.qd, ws, s);
     llt.compute(s.M);
@@ -124,8 +125,7 @@ void bm_piece(benchmark::State& state, Piece piece, int n) {
   MatrixXd M(n, n);
   VectorXd h(n), tau(n);
   Vector2d x, a;
-  Eigen::LLT<MatrixXd> llt(n);
-  llt.compute(MatrixXd::Identity(n, n));  // sizes the factor and sets its status
+  Cholesky llt(n);
   for (auto _ : state) {
     switch (piece) {
       case Piece::J:
@@ -396,7 +396,9 @@ void print_summary(const Collector& col) {
                 time("dyn", "J_Jdqd_M_h_apart", n), time("dyn", "evaluate_stage", n) / time("dyn", "J_Jdqd_M_h_apart", n));
 
   const double floor3 = time("dyn", "floor", 3);
-  std::printf("\n== Methods at n = 3 against the floor (M, h, J, J_dot q_dot and the LLT of M: %.1f ns) ==\n", floor3);
+  std::printf(
+      "\n== Methods at n = 3 against the floor (M, h, J, J_dot q_dot and the Cholesky factor of M: %.1f ns) ==\n",
+      floor3);
   std::printf(
       "  A step is one RK4 step as the rollout times it: four stages, each evaluate_stage and the\n"
       "  method's evaluate (begin_step before the first). The floor is one stage's least work, so a\n"
@@ -422,9 +424,10 @@ void print_summary(const Collector& col) {
 
   // The Panda on panda-line (position task, m = 3): the same comparison, and lp-inf-local in us.
   const double floor7 = time("dyn", "floor", kPanda);
-  std::printf("\n== Methods on the Panda (panda-line at t = %.1f s) against its floor (one-pass stage and the\n"
-              "   LLT of M: %.1f ns); targets: closed-form methods <= 3 floors a stage, lp-inf-local <= 10 us ==\n",
-              kPandaT, floor7);
+  std::printf(
+      "\n== Methods on the Panda (panda-line at t = %.1f s) against its floor (one-pass stage and the\n"
+      "   Cholesky of M: %.1f ns); targets: closed-form methods <= 3 floors a stage, lp-inf-local <= 10 us ==\n",
+      kPandaT, floor7);
   std::printf("  %-22s %12s %14s\n", "method", "step (ns)", "step/(4 floor)");
   const std::vector<std::string> closed_form = {"hs-pinv",       "hs-inertia-pinv", "hs-min-torque", "hs-min-torque-range",
                                                 "nk-inv-inertia", "weighted-pinv",  "tma"};

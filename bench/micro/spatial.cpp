@@ -2,10 +2,11 @@
 // the iiwa (problems/robots/): inverse dynamics, M, J with J_dot q_dot, and the full stage (M, h,
 // J, J_dot q_dot and a Cholesky factorisation of M), each engine with its cheapest call sequence
 // for the same quantities:
-//   ours    inverse_dynamics; mass_matrix; jacobian_with_dot; evaluate_stage + Eigen LLT.
+//   ours    inverse_dynamics; mass_matrix; jacobian_with_dot; evaluate_stage + Cholesky
+//           (solvers/kernels/linalg.hpp, the factorisation the methods apply to the stage's M).
 //   KDL     ChainIdSolver_RNE; ChainDynParam::JntToMass; ChainJntToJacSolver + ChainJntToJacDotSolver;
 //           JntToMass, RNE at q_ddot = 0 for h (one pass, cheaper than Coriolis + gravity), the two
-//           Jacobian solvers and Eigen LLT.
+//           Jacobian solvers and the same Cholesky (KDL has none).
 //   MuJoCo  mj_kinematics, mj_comPos, mj_comVel, mj_rne; mj_kinematics, mj_comPos, mj_crb, mj_fullM;
 //           mj_kinematics, mj_comPos, mj_comVel, mj_jac, mj_rnePostConstraint and
 //           mj_objectAcceleration (MuJoCo 2.2 has no J_dot call: the last body's acceleration at
@@ -17,7 +18,6 @@
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -34,6 +34,7 @@
 #include <string>
 
 #include "problems/model/urdf.hpp"
+#include "solvers/kernels/linalg.hpp"
 #include "tests/kdl_chain.hpp"
 
 namespace rrb {
@@ -166,7 +167,7 @@ void bm_ours(benchmark::State& state, const std::string& name, int arm, int piec
   Eigen::MatrixXd M(e.n, e.n);
   Matrix6Xd J(6, e.n);
   Vector6d a;
-  Eigen::LLT<Eigen::MatrixXd> llt(e.n);
+  Cholesky llt(e.n);
   timed(state, name, [&] {
     switch (piece) {
       case 0:
@@ -207,7 +208,7 @@ void bm_kdl(benchmark::State& state, const std::string& name, int arm, int piece
   KDL::Jacobian J(un);
   KDL::Twist a;
   KDL::Wrenches f(e.kdl.getNrOfSegments(), KDL::Wrench::Zero());
-  Eigen::LLT<Eigen::MatrixXd> llt(e.n);
+  Cholesky llt(e.n);
   timed(state, name, [&] {
     switch (piece) {
       case 0:
@@ -226,6 +227,7 @@ void bm_kdl(benchmark::State& state, const std::string& name, int arm, int piece
         jac.JntToJac(q, J);
         jacdot.JntToJacDot(qv, a);
         llt.compute(M.data);
+        benchmark::DoNotOptimize(llt.matrixLLT().data());
     }
     benchmark::DoNotOptimize(tau.data.data());
     benchmark::DoNotOptimize(M.data.data());

@@ -13,9 +13,8 @@ void add_null_space_damping(const TaskLQ& lq, const Eigen::Ref<const Eigen::Vect
   qdd.noalias() += lq.basis() * y;
 }
 
-void add_null_space_damping(const Eigen::LLT<Eigen::MatrixXd>& llt, const TaskLQ& lq,
-                            const Eigen::Ref<const Eigen::VectorXd>& qd, double k, Eigen::Ref<Eigen::VectorXd> qdd,
-                            Eigen::Ref<Eigen::VectorXd> work) {
+void add_null_space_damping(const Cholesky& llt, const TaskLQ& lq, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                            double k, Eigen::Ref<Eigen::VectorXd> qdd, Eigen::Ref<Eigen::VectorXd> work) {
   if (k == 0.0) return;
   // N qd = L^-T (I - Q_A^T Q_A) L^T qd, A = J L^-T (see the header).
   work.noalias() = llt.matrixU() * qd;  // L^T qd
@@ -27,7 +26,7 @@ void add_null_space_damping(const Eigen::LLT<Eigen::MatrixXd>& llt, const TaskLQ
 }
 
 void InertiaNullSpaceDamping::resize(int n, int m) {
-  llt_.compute(MatrixXd::Identity(n, n));  // sizes the factor (a fresh LLT(n) trips -Wmaybe-uninitialized)
+  llt_.resize(n);
   g_.resize(n, m);
   jl_.resize(m, n);
   lq_.resize(n, m);
@@ -36,9 +35,7 @@ void InertiaNullSpaceDamping::resize(int n, int m) {
 
 StepResult InertiaNullSpaceDamping::add(const StageData& s, double k, Ref<VectorXd> qdd) {
   if (k == 0.0) return {};
-  llt_.compute(s.M);
-  if (llt_.info() != Eigen::Success)
-    return StepResult::failure(Status::singular, "M is not positive definite (Cholesky failed)");
+  if (!llt_.compute(s.M)) return StepResult::failure(Status::singular, "M is not positive definite (Cholesky failed)");
   g_ = s.J.transpose();
   for (int c = 0; c < s.m; ++c) llt_.matrixL().solveInPlace(g_.col(c));  // L^-1 J^T
   jl_ = g_.transpose();

@@ -17,7 +17,6 @@
 // the term dissipates the self-motion's kinetic energy (docs/methods.md gives the choice per method).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "solvers/kernels/linalg.hpp"
@@ -43,9 +42,8 @@ void add_null_space_damping(const TaskLQ& lq, const Eigen::Ref<const Eigen::Vect
 
 // qdd <- qdd - k (I - W^-1 J^T (J W^-1 J^T)^-1 J) qd, with llt the Cholesky factor of W (n x n) and
 // lq the factorisation of J L^-T. `work` (n) is overwritten. Nothing when k = 0.
-void add_null_space_damping(const Eigen::LLT<Eigen::MatrixXd>& llt, const TaskLQ& lq,
-                            const Eigen::Ref<const Eigen::VectorXd>& qd, double k, Eigen::Ref<Eigen::VectorXd> qdd,
-                            Eigen::Ref<Eigen::VectorXd> work);
+void add_null_space_damping(const Cholesky& llt, const TaskLQ& lq, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                            double k, Eigen::Ref<Eigen::VectorXd> qdd, Eigen::Ref<Eigen::VectorXd> work);
 
 // The inertia-weighted term for a method that holds no factorisation of M: factorises M and J L^-T
 // itself, into buffers sized by resize(n, m).
@@ -57,7 +55,7 @@ class InertiaNullSpaceDamping {
   StepResult add(const StageData& s, double k, Ref<VectorXd> qdd);
 
  private:
-  Eigen::LLT<MatrixXd> llt_;  // M = L L^T
+  Cholesky llt_;              // M = L L^T
   MatrixXd g_;                // n x m, L^-1 J^T
   MatrixXd jl_;               // m x n, J L^-T
   TaskLQ lq_;                 // of J L^-T

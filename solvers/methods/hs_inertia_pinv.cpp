@@ -1,6 +1,5 @@
 // hs-inertia-pinv: q_ddot = M^-1 J^T (J M^-1 J^T)^-1 b, the inertia-weighted pseudo-inverse
 // (Hollerbach and Suh, 1987; docs/methods.md). It minimises q_ddot^T M q_ddot subject to J q_ddot = b.
-#include <Eigen/Cholesky>
 
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/kernels/null_space_damping.hpp"
@@ -31,7 +30,7 @@ class HsInertiaPinv final : public LocalMethod {
 
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
-    llt_.compute(MatrixXd::Identity(n, n));  // sizes the factor (a fresh LLT(n) trips -Wmaybe-uninitialized)
+    llt_.resize(n);
     g_.resize(n, p.task_dim());
     jl_.resize(p.task_dim(), n);
     lq_.resize(n, p.task_dim());
@@ -39,8 +38,7 @@ class HsInertiaPinv final : public LocalMethod {
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
-    llt_.compute(s.M);  // M = L L^T
-    if (llt_.info() != Eigen::Success)
+    if (!llt_.compute(s.M))  // M = L L^T
       return StepResult::failure(Status::singular, "M is not positive definite (Cholesky failed)");
     // With u = L^T q_ddot, min q_ddot^T M q_ddot s.t. J q_ddot = b is min |u|^2 s.t. (J L^-T) u = b,
     // and J M^-1 J^T = (J L^-T)(J L^-T)^T: its lambda ratio is the square of J L^-T's sigma ratio.
@@ -64,7 +62,7 @@ class HsInertiaPinv final : public LocalMethod {
 
  private:
   Options options_;
-  Eigen::LLT<MatrixXd> llt_;  // Cholesky factor of M
+  Cholesky llt_;              // Cholesky factor of M
   MatrixXd g_;                // n x m, L^-1 J^T
   MatrixXd jl_;               // m x n, J L^-T
   TaskLQ lq_;                 // of J L^-T

@@ -50,7 +50,6 @@
 #include <cmath>
 #include <string>
 
-#include <Eigen/Cholesky>
 #include <Eigen/QR>
 
 #include "solvers/backends/small_lp.hpp"
@@ -133,9 +132,7 @@ class LpInfLocal final : public LocalMethod {
     free_.resize(m);
     qr_j_ = Eigen::ColPivHouseholderQR<MatrixXd>(m, n);
     have_warm_ = false;
-    // Sized by a factorisation, which also sets its status: LLT(n) leaves the status unset, and
-    // moving that into llt_m_ reads an invalid enum (UBSan, make sanitize).
-    llt_m_.compute(MatrixXd::Identity(n, n));
+    llt_m_.resize(n);
     y_.resize(n, m);
     up_ = p.robot.tau_max();
     down_ = -p.robot.tau_min();
@@ -210,8 +207,7 @@ class LpInfLocal final : public LocalMethod {
   // positive definite or no t_j is finite.
   bool dual_vertex_start(const StageData& s) {
     const int n = n_;
-    llt_m_.compute(s.M);
-    if (llt_m_.info() != Eigen::Success) return false;
+    if (!llt_m_.compute(s.M)) return false;
     y_ = s.J.transpose();
     llt_m_.solveInPlace(y_);  // Y = M^-1 J^T
     const double g0 = s.b[0] + y_.col(0).dot(s.h), g1 = s.b[1] + y_.col(1).dot(s.h);  // b + Y^T h
@@ -295,7 +291,7 @@ class LpInfLocal final : public LocalMethod {
   Eigen::VectorXi warm_basis_;
   Eigen::VectorXi free_;                       // m coordinates of q_ddot left free in the feasible start
   Eigen::ColPivHouseholderQR<MatrixXd> qr_j_;  // of J (m x n), to choose them for m > 2
-  Eigen::LLT<MatrixXd> llt_m_;                 // of M, for the dual vertex start
+  Cholesky llt_m_;                             // of M, for the dual vertex start
   MatrixXd y_;                                 // M^-1 J^T
   VectorXd up_, down_;                         // tau_max, |tau_min|
   bool have_warm_ = false;

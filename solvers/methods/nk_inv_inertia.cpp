@@ -1,7 +1,6 @@
 // nk-inv-inertia: minimise tau^T M^-1 tau subject to J q_ddot = b (Nedungadi and Kazerounian,
 // 1989: a local torque optimisation with global character, the kinetic-energy-like norm of the
 // torque).
-#include <Eigen/Cholesky>
 
 #include "solvers/kernels/linalg.hpp"
 #include "solvers/kernels/null_space_damping.hpp"
@@ -31,7 +30,7 @@ class NkInvInertia final : public LocalMethod {
 
   void reset(const Problem& p) override {
     const int n = p.robot.dof();
-    llt_.compute(MatrixXd::Identity(n, n));  // sizes the factor (a fresh LLT(n) trips -Wmaybe-uninitialized)
+    llt_.resize(n);
     g_.resize(n, p.task_dim());
     jl_.resize(p.task_dim(), n);
     c_.resize(n);
@@ -40,8 +39,7 @@ class NkInvInertia final : public LocalMethod {
   }
 
   StepResult evaluate(const StageData& s, Ref<VectorXd> qdd, Ref<VectorXd> tau) override {
-    llt_.compute(s.M);  // M = L L^T
-    if (llt_.info() != Eigen::Success)
+    if (!llt_.compute(s.M))  // M = L L^T
       return StepResult::failure(Status::singular, "M is not positive definite (Cholesky failed)");
     // With u = L^T q_ddot and c = L^-1 h: tau^T M^-1 tau = |L^-1 (M q_ddot + h)|^2 = |u + c|^2, and
     // J q_ddot = b is A u = b with A = J L^-T. The minimiser is u = A^+ (b + A c) - c.
@@ -69,7 +67,7 @@ class NkInvInertia final : public LocalMethod {
 
  private:
   Options options_;
-  Eigen::LLT<MatrixXd> llt_;
+  Cholesky llt_;
   MatrixXd g_;
   MatrixXd jl_;
   VectorXd c_;
