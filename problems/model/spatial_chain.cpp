@@ -61,7 +61,9 @@ void crba(const SpatialChain& c, SpatialWorkspace& ws, Ref<MatrixXd> M) {
     const Vector3d& sw = ws.sw[j];
     const Vector3d& sv = ws.sv[j];
     Vector3d Fn = h.cross(sv);
-    Fn += I0 * sw[0] + I1 * sw[1] + I2 * sw[2];
+    Fn += I0 * sw[0];  // the Matrix3d product's order of sums: M bit for bit as before
+    Fn += I1 * sw[1];
+    Fn += I2 * sw[2];
     const Vector3d Ff = m * sv - h.cross(sw);
     const auto jj = static_cast<Eigen::Index>(j);
     for (std::size_t i = 0; i <= j; ++i) {
