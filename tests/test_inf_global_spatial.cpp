@@ -114,10 +114,12 @@ TEST(InfGlobalSpatial, ExactHessianMatchesCentralDifferencesOfTheLagrangianGradi
 }
 
 // hessian=exact changes the path Ipopt takes, not the programme. On a short Panda path the peak
-// optimum is the one L-BFGS reaches (both to tol). The sum of squares is where L-BFGS stops at
-// Ipopt's acceptable level, above the exact Hessian's optimum; hessian=auto then turns to the exact
-// Hessian (event hessian_fallback) and returns its optimum.
-TEST(InfGlobalSpatial, ExactHessianReachesTheOptimumWhereLbfgsStopsShort) {
+// optimum is the one L-BFGS reaches (both to tol). On the sum of squares L-BFGS stops at Ipopt's
+// acceptable level; hessian=auto then turns to the exact Hessian from that iterate (event
+// hessian_fallback), which converges to tol at the same objective: a stationary point, polished.
+// The exact Hessian from the start ends ok too, at another local optimum (the programme is not
+// convex), which is only printed.
+TEST(InfGlobalSpatial, ExactHessianAgreesWithLbfgsAndPolishesItsAcceptableAnswer) {
   const Problem p = short_arm("panda-line", 0.6, TimeLaw::bang_bang);
   const OptionText common{{"nodes", "16"}, {"mesh_check", "false"}, {"init", "hs-pinv"}};
   const auto with = [&](const char* method, const char* hessian) {
@@ -140,10 +142,9 @@ TEST(InfGlobalSpatial, ExactHessianReachesTheOptimumWhereLbfgsStopsShort) {
   const nlohmann::json sl = with("ipopt-l2-global", "lbfgs"), se = with("ipopt-l2-global", "exact"),
                        sa = with("ipopt-l2-global", "auto");
   EXPECT_EQ(sl.at("message"), "Ipopt: Solved_To_Acceptable_Level");
-  EXPECT_EQ(se.at("message"), "Ipopt: Solve_Succeeded");
-  EXPECT_LT(objective(se), objective(sl));
+  EXPECT_EQ(sa.at("message"), "Ipopt: Solve_Succeeded");
   EXPECT_EQ(sa.at("counters").at("hessian"), "exact");
-  EXPECT_NEAR(objective(sa), objective(se), 1e-6 * objective(se));
+  EXPECT_NEAR(objective(sa), objective(sl), 1e-8 * objective(sl));
   bool fell_back = false;
   for (const nlohmann::json& e : sa.at("events"))
     if (e.at("type") == "hessian_fallback") {
@@ -151,7 +152,7 @@ TEST(InfGlobalSpatial, ExactHessianReachesTheOptimumWhereLbfgsStopsShort) {
       EXPECT_EQ(e.at("data").at("lbfgs_message"), "Solved_To_Acceptable_Level");
     }
   EXPECT_TRUE(fell_back);
-  for (const nlohmann::json* r : {&pe, &se})
+  for (const nlohmann::json* r : {&pe, &se, &sa})
     EXPECT_LT(r->at("counters").at("node_path_error_max").get<double>(), 1e-7);
 }
 

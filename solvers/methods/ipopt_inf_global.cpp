@@ -9,8 +9,8 @@
 // ends and at path breakpoints, which are always nodes) and the derivatives are in transcription.hpp.
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
 // (auto) L-BFGS, and where it has not converged to tol within lbfgs_iterations (not converged, or
-// only to Ipopt's acceptable level), the exact Hessian from the same start (an acceptable L-BFGS
-// answer stands if the exact Hessian's is not ok or not lower), on a planar chain or a spatial arm (position task, m = 3, or pose task, m = 6:
+// only to Ipopt's acceptable level), the exact Hessian from L-BFGS's last iterate (an acceptable
+// L-BFGS answer stands if the exact Hessian's is not ok or not lower), on a planar chain or a spatial arm (position task, m = 3, or pose task, m = 6:
 // the tip point's 3 rows and 3 orientation rows, transcription_model.hpp). Why, and how the two
 // compare: docs/performance-inf-global.md. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
@@ -103,7 +103,7 @@ struct WholePathOptions : IpoptOptions {
     b.choice("hessian", static_cast<HessianKind O::*>(&WholePathOptions::hessian),
              "Hessian of the Lagrangian: lbfgs (Ipopt's limited-memory quasi-Newton), exact (second derivatives "
              "by forward-over-forward differentiation), or auto: lbfgs, and when it has not converged within "
-             "lbfgs_iterations, exact from the same start",
+             "lbfgs_iterations, exact from its last iterate",
              kHessians);
     b.integer("lbfgs_iterations", static_cast<int O::*>(&WholePathOptions::lbfgs_iterations),
               "hessian=auto: the iteration cap of the L-BFGS solve before the exact Hessian takes over", 1, 1000000);
@@ -331,9 +331,9 @@ class WholePathIpopt {
     IpoptOutcome out = solve_with(*tr, first_cap);
     int iterations = out.iterations;
     // auto: L-BFGS did not converge within its share of iterations, or stopped at Ipopt's acceptable
-    // level only, which with L-BFGS can be far from the optimum (7 % above it on a short Panda
-    // line, tests/test_inf_global_spatial.cpp): the exact Hessian from the same start. A backend
-    // failure, the time limit or an interrupt end the solve as they are.
+    // level only: the exact Hessian from L-BFGS's last iterate, which converges (or polishes an
+    // acceptable answer to tol). A backend failure, the time limit or an interrupt end the solve as
+    // they are.
     const bool fallback_wanted = options_.hessian == HessianKind::automatic &&
                                  (out.status != Status::ok || out.acceptable) && out.status != Status::time_limit &&
                                  !out.interrupted && !stopped() && !out_of_time();
@@ -349,11 +349,15 @@ class WholePathIpopt {
       IpoptOutcome lbfgs_out = std::move(out);
       std::unique_ptr<Transcription> lbfgs_tr = std::move(tr);
       tr = std::move(exact);
+      // From L-BFGS's last iterate: from the same start the exact Hessian can wander to a far worse
+      // stationary point (chain-8-gravity's sum of squares at N = 150: 705144 from the start, 91.97
+      // from the iterate, where L-BFGS alone reaches 92.25 in 1425 iterations).
+      if (lbfgs_out.x.size() == x0.size() && lbfgs_out.x.allFinite()) x0 = lbfgs_out.x;
       out = solve_with(*tr, options_.max_iter);
       iterations += out.iterations;
       hessian_used = "exact";
-      // An acceptable-level L-BFGS answer stands where the exact Hessian does no better: it can stop
-      // at a worse stationary point (chain-4-gravity's sum of squares, docs/performance-inf-global.md).
+      // An acceptable-level L-BFGS answer stands where the exact Hessian does no better (not ok, or
+      // higher).
       if (lbfgs_out.status == Status::ok && (out.status != Status::ok || out.objective > lbfgs_out.objective)) {
         res.events.push_back({0.0,
                               "hessian_fallback_discarded",
