@@ -14,6 +14,10 @@
 
 namespace rrb {
 
+// The arithmetic is forced inline: a nested dual's operators are small, and called out of line
+// (through the shared library's PLT, as GCC chose to) they cost more than the work they do.
+#define RRB_DUAL_INLINE [[gnu::always_inline]] inline
+
 template <class T>
 struct DualT {
   T v{};  // value
@@ -24,60 +28,60 @@ struct DualT {
   template <class U, std::enable_if_t<std::is_arithmetic_v<U> && !std::is_arithmetic_v<T>, int> = 0>
   DualT(U value) : v(value), d(0) {}  // NOLINT: implicit
 
-  DualT& operator+=(const DualT& o) {
+  RRB_DUAL_INLINE DualT& operator+=(const DualT& o) {
     v += o.v;
     d += o.d;
     return *this;
   }
-  DualT& operator-=(const DualT& o) {
+  RRB_DUAL_INLINE DualT& operator-=(const DualT& o) {
     v -= o.v;
     d -= o.d;
     return *this;
   }
-  DualT& operator*=(const DualT& o) {
+  RRB_DUAL_INLINE DualT& operator*=(const DualT& o) {
     d = d * o.v + v * o.d;
     v *= o.v;
     return *this;
   }
-  DualT& operator/=(const DualT& o) {
+  RRB_DUAL_INLINE DualT& operator/=(const DualT& o) {
     d = (d * o.v - v * o.d) / (o.v * o.v);
     v /= o.v;
     return *this;
   }
   // Hidden friends, so that a plain number converts on either side (2.0 * x).
-  friend DualT operator+(DualT a, const DualT& b) { return a += b; }
-  friend DualT operator-(DualT a, const DualT& b) { return a -= b; }
-  friend DualT operator*(DualT a, const DualT& b) { return a *= b; }
-  friend DualT operator/(DualT a, const DualT& b) { return a /= b; }
-  friend DualT operator-(const DualT& a) { return {-a.v, -a.d}; }
-  friend DualT operator+(const DualT& a) { return a; }
-  friend bool operator<(const DualT& a, const DualT& b) { return a.v < b.v; }
-  friend bool operator>(const DualT& a, const DualT& b) { return a.v > b.v; }
-  friend bool operator<=(const DualT& a, const DualT& b) { return a.v <= b.v; }
-  friend bool operator>=(const DualT& a, const DualT& b) { return a.v >= b.v; }
-  friend bool operator==(const DualT& a, const DualT& b) { return a.v == b.v && a.d == b.d; }
-  friend bool operator!=(const DualT& a, const DualT& b) { return !(a == b); }
+  RRB_DUAL_INLINE friend DualT operator+(DualT a, const DualT& b) { return a += b; }
+  RRB_DUAL_INLINE friend DualT operator-(DualT a, const DualT& b) { return a -= b; }
+  RRB_DUAL_INLINE friend DualT operator*(DualT a, const DualT& b) { return a *= b; }
+  RRB_DUAL_INLINE friend DualT operator/(DualT a, const DualT& b) { return a /= b; }
+  RRB_DUAL_INLINE friend DualT operator-(const DualT& a) { return {-a.v, -a.d}; }
+  RRB_DUAL_INLINE friend DualT operator+(const DualT& a) { return a; }
+  RRB_DUAL_INLINE friend bool operator<(const DualT& a, const DualT& b) { return a.v < b.v; }
+  RRB_DUAL_INLINE friend bool operator>(const DualT& a, const DualT& b) { return a.v > b.v; }
+  RRB_DUAL_INLINE friend bool operator<=(const DualT& a, const DualT& b) { return a.v <= b.v; }
+  RRB_DUAL_INLINE friend bool operator>=(const DualT& a, const DualT& b) { return a.v >= b.v; }
+  RRB_DUAL_INLINE friend bool operator==(const DualT& a, const DualT& b) { return a.v == b.v && a.d == b.d; }
+  RRB_DUAL_INLINE friend bool operator!=(const DualT& a, const DualT& b) { return !(a == b); }
 
-  friend DualT sin(const DualT& a) {
+  RRB_DUAL_INLINE friend DualT sin(const DualT& a) {
     using std::cos;
     using std::sin;
     return {sin(a.v), cos(a.v) * a.d};
   }
-  friend DualT cos(const DualT& a) {
+  RRB_DUAL_INLINE friend DualT cos(const DualT& a) {
     using std::cos;
     using std::sin;
     return {cos(a.v), -sin(a.v) * a.d};
   }
-  friend DualT sqrt(const DualT& a) {
+  RRB_DUAL_INLINE friend DualT sqrt(const DualT& a) {
     using std::sqrt;
     const T s = sqrt(a.v);
     return {s, a.d / (T(2) * s)};
   }
-  friend DualT abs(const DualT& a) { return a.v < T(0) ? -a : a; }
-  friend DualT abs2(const DualT& a) { return a * a; }
-  friend DualT conj(const DualT& a) { return a; }
-  friend DualT real(const DualT& a) { return a; }
-  friend DualT imag(const DualT&) { return {}; }
+  RRB_DUAL_INLINE friend DualT abs(const DualT& a) { return a.v < T(0) ? -a : a; }
+  RRB_DUAL_INLINE friend DualT abs2(const DualT& a) { return a * a; }
+  RRB_DUAL_INLINE friend DualT conj(const DualT& a) { return a; }
+  RRB_DUAL_INLINE friend DualT real(const DualT& a) { return a; }
+  RRB_DUAL_INLINE friend DualT imag(const DualT&) { return {}; }
 };
 
 using Dual = DualT<double>;

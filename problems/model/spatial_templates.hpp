@@ -14,6 +14,7 @@
 #include <cmath>
 #include <vector>
 
+#include "problems/model/dual.hpp"
 #include "problems/model/spatial_chain.hpp"
 
 namespace rrb {
@@ -27,6 +28,15 @@ inline void sin_cos(const S& x, S& s, S& c) {
   c = cos(x);
 }
 inline void sin_cos(double x, double& s, double& c) { ::sincos(x, &s, &c); }
+// On a dual number (nested or not) from one sin_cos of its value: one libm call in all, where sin
+// and cos of a Dual2 apart make eight.
+template <class T>
+inline void sin_cos(const DualT<T>& x, DualT<T>& s, DualT<T>& c) {
+  T sv, cv;
+  sin_cos(x.v, sv, cv);
+  s = {sv, cv * x.d};
+  c = {cv, -(sv * x.d)};
+}
 
 // A signed permutation's rows known at compile time: column k of E is +-e_Rk.
 template <int R0, int R1, int R2>
