@@ -258,6 +258,30 @@ TEST(InfGlobalPaper, ExactHessianReachesTheSameOptimum) {
   EXPECT_LT(b.at("summary").at("path_error_max").get<double>(), 1e-8);
 }
 
+// The mesh check on chain-4-gravity: at 2N, from the N optimum, L-BFGS does not converge within
+// its 500 iterations, and the exact Hessian from L-BFGS's last iterate ends at a stationary point
+// far above it (a peak in the thousands); auto then solves again from the original start and
+// keeps that answer, and the check passes. The 2N solve's events are in the check.
+TEST(InfGlobalPaper, AutoRestartsTheExactHessianFromTheStartWhenTheIterateLeadsAstray) {
+  const nlohmann::json r = run(load_catalogue_problem("chain-4-gravity"), "ipopt-inf-global");
+  ASSERT_EQ(r.at("status"), "ok") << r.at("message");
+  const nlohmann::json& check = r.at("counters").at("mesh_check");
+  EXPECT_EQ(check.at("passed"), true) << check;
+  const double value = check.at("value").get<double>();
+  EXPECT_NEAR(check.at("value_2N").get<double>(), value, 1e-3);
+  int restarts = 0;
+  for (const nlohmann::json& e : check.at("events"))
+    if (e.at("type") == "hessian_fallback_restart") {
+      ++restarts;
+      const nlohmann::json& d = e.at("data");
+      EXPECT_EQ(d.at("kept"), "from_start");
+      EXPECT_EQ(d.at("from_start_status"), "ok");
+      EXPECT_GT(d.at("from_iterate_objective").get<double>(), 10 * value) << d;
+      EXPECT_NEAR(d.at("from_start_objective").get<double>(), check.at("value_2N").get<double>(), 1e-6) << d;
+    }
+  EXPECT_EQ(restarts, 1) << check.at("events");
+}
+
 TEST(InfGlobalPaper, AutoTurnsToTheExactHessianWhenLbfgsHasNotConverged) {
   // hessian=auto with too few L-BFGS iterations to converge: the exact Hessian from the same start
   // finishes, and reaches the same optimum; the event says what L-BFGS had reached.

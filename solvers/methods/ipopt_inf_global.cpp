@@ -9,9 +9,10 @@
 // ends and at path breakpoints, which are always nodes) and the derivatives are in transcription.hpp.
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
 // (auto) L-BFGS, and where it has not converged to tol within lbfgs_iterations (not converged, or
-// only to Ipopt's acceptable level), the exact Hessian from L-BFGS's last iterate (an acceptable
-// L-BFGS answer stands if the exact Hessian's is not ok or not lower), on a planar chain or a spatial arm (position task, m = 3, or pose task, m = 6:
-// the tip point's 3 rows and 3 orientation rows, transcription_model.hpp). Why, and how the two
+// only to Ipopt's acceptable level), the exact Hessian from L-BFGS's last iterate, and from the
+// original start too if that does poorly (an acceptable L-BFGS answer stands if the exact
+// Hessian's is not ok or not lower), on a planar chain or a spatial arm (position task, m = 3, or
+// pose task, m = 6: the tip point's 3 rows and 3 orientation rows, transcription_model.hpp). Why, and how the two
 // compare: docs/performance-inf-global.md. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
@@ -162,6 +163,10 @@ class WholePathIpopt {
     // The change of the measure the method minimises: the peak (absolute, it is normalised), or
     // the integral of |tau'|^2 (relative).
     nlohmann::json check = {{"intervals", twice.nodes}, {"status", std::string(to_string(fine.status))}};
+    // The 2N solve's own events (its Hessian fallback, if any), so that its path can be read back.
+    nlohmann::json fine_events = nlohmann::json::array();
+    for (const Event& e : fine.events) fine_events.push_back({{"type", e.type}, {"data", e.data}});
+    check["events"] = fine_events;
     if (fine.status == Status::ok) {
       const double coarse_value = measure(p, res.trajectory), fine_value = measure(p, fine.trajectory);
       const double change = objective_ == PathObjective::peak ? std::abs(fine_value - coarse_value)
@@ -349,13 +354,36 @@ class WholePathIpopt {
       IpoptOutcome lbfgs_out = std::move(out);
       std::unique_ptr<Transcription> lbfgs_tr = std::move(tr);
       tr = std::move(exact);
-      // From L-BFGS's last iterate: from the same start the exact Hessian can wander to a far worse
-      // stationary point (chain-8-gravity's sum of squares at N = 150: 705144 from the start, 91.97
-      // from the iterate, where L-BFGS alone reaches 92.25 in 1425 iterations).
-      if (lbfgs_out.x.size() == x0.size() && lbfgs_out.x.allFinite()) x0 = lbfgs_out.x;
+      // From L-BFGS's last iterate first: from the original start the exact Hessian can wander to a
+      // far worse stationary point (chain-8-gravity's sum of squares at N = 150: 705144 from the
+      // start, 91.97 from the iterate, where L-BFGS alone reaches 92.25 in 1425 iterations). From
+      // the iterate it can too (chain-4-gravity's peak at N = 200, from the N = 100 optimum: 7244
+      // against 0.7088 from the start), so a solve that is not ok or ends more than 1 % above
+      // L-BFGS's last objective is followed by one from the original start, and the lower ok answer
+      // is kept.
+      const VectorXd start_x = x0;
+      const bool have_iterate = lbfgs_out.x.size() == x0.size() && lbfgs_out.x.allFinite();
+      if (have_iterate) x0 = lbfgs_out.x;
       out = solve_with(*tr, options_.max_iter);
       iterations += out.iterations;
       hessian_used = "exact";
+      const bool poor = out.status != Status::ok || !(out.objective <= 1.01 * lbfgs_out.objective + 1e-12);
+      if (have_iterate && poor && out.status != Status::time_limit && !out.interrupted && !stopped() &&
+          !out_of_time()) {
+        x0 = start_x;
+        IpoptOutcome again = solve_with(*tr, options_.max_iter);
+        iterations += again.iterations;
+        const bool better = again.status == Status::ok && (out.status != Status::ok || again.objective < out.objective);
+        res.events.push_back({0.0,
+                              "hessian_fallback_restart",
+                              {{"from_iterate_status", std::string(to_string(out.status))},
+                               {"from_iterate_objective", out.objective},
+                               {"from_start_status", std::string(to_string(again.status))},
+                               {"from_start_objective", again.objective},
+                               {"from_start_iterations", again.iterations},
+                               {"kept", better ? "from_start" : "from_iterate"}}});
+        if (better) out = std::move(again);
+      }
       // An acceptable-level L-BFGS answer stands where the exact Hessian does no better (not ok, or
       // higher).
       if (lbfgs_out.status == Status::ok && (out.status != Status::ok || out.objective > lbfgs_out.objective)) {
