@@ -258,6 +258,27 @@ TEST(InfGlobalPaper, ExactHessianReachesTheSameOptimum) {
   EXPECT_LT(b.at("summary").at("path_error_max").get<double>(), 1e-8);
 }
 
+// paper-3r's mesh check: at 2N, L-BFGS ends at Ipopt's acceptable level; auto polishes that with
+// the exact Hessian from its iterate, which ends a hair higher (the same point to 1e-10), so the
+// L-BFGS answer stands (hessian_fallback_discarded) and is the check's 2N value.
+TEST(InfGlobalPaper, AutoKeepsAnAcceptableLbfgsAnswerTheExactHessianDoesNotBeat) {
+  const nlohmann::json& check = paper_default().at("counters").at("mesh_check");
+  const nlohmann::json* fallback = nullptr;
+  const nlohmann::json* discarded = nullptr;
+  for (const nlohmann::json& e : check.at("events")) {
+    if (e.at("type") == "hessian_fallback") fallback = &e.at("data");
+    if (e.at("type") == "hessian_fallback_discarded") discarded = &e.at("data");
+  }
+  ASSERT_TRUE(fallback && discarded) << check.at("events");
+  EXPECT_EQ(fallback->at("lbfgs_message"), "Solved_To_Acceptable_Level");
+  EXPECT_EQ(discarded->at("exact_status"), "ok");
+  const double lbfgs = fallback->at("lbfgs_objective").get<double>();
+  const double exact = discarded->at("exact_objective").get<double>();
+  EXPECT_GE(exact, lbfgs);
+  EXPECT_NEAR(exact, lbfgs, 1e-10);
+  EXPECT_NEAR(check.at("value_2N").get<double>(), lbfgs, 1e-8);
+}
+
 // The mesh check on chain-4-gravity: at 2N, from the N optimum, L-BFGS does not converge within
 // its 500 iterations, and the exact Hessian from L-BFGS's last iterate ends at a stationary point
 // far above it (a peak in the thousands); auto then solves again from the original start and
