@@ -24,6 +24,7 @@
 #include "solvers/backends/ipopt_adapter.hpp"
 #include "solvers/kernels/transcription.hpp"
 #include "solvers/method.hpp"
+#include "inf_global_runs.hpp"
 #include "transcription_checks.hpp"
 
 namespace rrb {
@@ -31,25 +32,10 @@ namespace {
 
 using Eigen::Vector3d;
 
-// A run through the runner, as `rrbench run` does it; returns the JSON record.
-nlohmann::json run(const Problem& p, const std::string& method, const OptionText& options = {}) {
-  return run_to_json(execute_run(p, MethodSpec{method, method, options}, RolloutOptions{}));
-}
-double peak_of(const nlohmann::json& r) { return r.at("summary").at("tau_norm_peak").get<double>(); }
-// A run's events of one type.
-std::vector<nlohmann::json> events_of(const nlohmann::json& r, const std::string& type) {
-  std::vector<nlohmann::json> out;
-  for (const auto& e : r.at("events"))
-    if (e.at("type") == type) out.push_back(e);
-  return out;
-}
-
-// The paper's problem at the default N = 100, solved once for the tests that need it.
-const nlohmann::json& paper_default() {
-  static const nlohmann::json r = run(load_catalogue_problem("paper-3r"), "ipopt-inf-global");
-  return r;
-}
-
+using testing::events_of;
+using testing::paper_default;
+using testing::peak_of;
+using testing::run;
 using testing::check_derivatives;
 using testing::FdCheck;
 using testing::hs_pinv_positions;
@@ -256,77 +242,6 @@ TEST(InfGlobalPaper, ExactHessianReachesTheSameOptimum) {
             << " iterations, exact Hessian " << peak_of(b) << " in " << b.at("counters").at("ipopt_iterations") << "\n";
   EXPECT_NEAR(peak_of(b), peak_of(a), 1e-6);
   EXPECT_LT(b.at("summary").at("path_error_max").get<double>(), 1e-8);
-}
-
-// paper-3r's mesh check: at 2N, L-BFGS ends at Ipopt's acceptable level; auto polishes that with
-// the exact Hessian from its iterate, which ends a hair higher (the same point to 1e-10), so the
-// L-BFGS answer stands (hessian_fallback_discarded) and is the check's 2N value.
-TEST(InfGlobalPaper, AutoKeepsAnAcceptableLbfgsAnswerTheExactHessianDoesNotBeat) {
-  const nlohmann::json& check = paper_default().at("counters").at("mesh_check");
-  const nlohmann::json* fallback = nullptr;
-  const nlohmann::json* discarded = nullptr;
-  for (const nlohmann::json& e : check.at("events")) {
-    if (e.at("type") == "hessian_fallback") fallback = &e.at("data");
-    if (e.at("type") == "hessian_fallback_discarded") discarded = &e.at("data");
-  }
-  ASSERT_TRUE(fallback && discarded) << check.at("events");
-  EXPECT_EQ(fallback->at("lbfgs_message"), "Solved_To_Acceptable_Level");
-  EXPECT_EQ(discarded->at("exact_status"), "ok");
-  const double lbfgs = fallback->at("lbfgs_objective").get<double>();
-  const double exact = discarded->at("exact_objective").get<double>();
-  EXPECT_GE(exact, lbfgs);
-  EXPECT_NEAR(exact, lbfgs, 1e-10);
-  EXPECT_NEAR(check.at("value_2N").get<double>(), lbfgs, 1e-8);
-}
-
-// The mesh check on chain-4-gravity: at 2N, from the N optimum, L-BFGS does not converge within
-// its 500 iterations, and the exact Hessian from L-BFGS's last iterate ends at a stationary point
-// far above it (a peak in the thousands); auto then solves again from the original start and
-// keeps that answer, and the check passes. The 2N solve's events are in the check.
-TEST(InfGlobalPaper, AutoRestartsTheExactHessianFromTheStartWhenTheIterateLeadsAstray) {
-  const nlohmann::json r = run(load_catalogue_problem("chain-4-gravity"), "ipopt-inf-global");
-  ASSERT_EQ(r.at("status"), "ok") << r.at("message");
-  const nlohmann::json& check = r.at("counters").at("mesh_check");
-  EXPECT_EQ(check.at("passed"), true) << check;
-  const double value = check.at("value").get<double>();
-  EXPECT_NEAR(check.at("value_2N").get<double>(), value, 1e-3);
-  int restarts = 0;
-  for (const nlohmann::json& e : check.at("events"))
-    if (e.at("type") == "hessian_fallback_restart") {
-      ++restarts;
-      const nlohmann::json& d = e.at("data");
-      EXPECT_EQ(d.at("kept"), "from_start");
-      EXPECT_EQ(d.at("from_start_status"), "ok");
-      EXPECT_GT(d.at("from_iterate_objective").get<double>(), 10 * value) << d;
-      EXPECT_NEAR(d.at("from_start_objective").get<double>(), check.at("value_2N").get<double>(), 1e-6) << d;
-    }
-  EXPECT_EQ(restarts, 1) << check.at("events");
-}
-
-TEST(InfGlobalPaper, AutoTurnsToTheExactHessianWhenLbfgsHasNotConverged) {
-  // hessian=auto with too few L-BFGS iterations to converge: the exact Hessian from the same start
-  // finishes, and reaches the same optimum; the event says what L-BFGS had reached.
-  const Problem p = load_catalogue_problem("paper-3r");
-  const nlohmann::json& a = paper_default();
-  const nlohmann::json b = run(p, "ipopt-inf-global", {{"lbfgs_iterations", "3"}});
-  ASSERT_EQ(b.at("status"), "ok") << b.at("message");
-  EXPECT_EQ(b.at("counters").at("hessian"), "exact");
-  ASSERT_EQ(events_of(b, "hessian_fallback").size(), 1u);
-  const nlohmann::json e = events_of(b, "hessian_fallback")[0];
-  EXPECT_EQ(e.at("data").at("lbfgs_status"), "not_converged");
-  EXPECT_EQ(e.at("data").at("lbfgs_iterations"), 3);
-  EXPECT_GT(b.at("counters").at("ipopt_iterations").get<int>(), 3);
-  EXPECT_NEAR(peak_of(b), peak_of(a), 1e-6);
-  // hessian=lbfgs with the same cap stops there, not converged: auto is what made the difference.
-  const nlohmann::json c = run(p, "ipopt-inf-global", {{"hessian", "lbfgs"}, {"max_iter", "3"}});
-  EXPECT_EQ(c.at("status"), "not_converged") << c.at("message");
-  EXPECT_EQ(c.at("counters").at("hessian"), "lbfgs");
-  // Its events are init=auto's choice of start and its one retry from the next candidate: no
-  // Hessian fallback.
-  EXPECT_TRUE(events_of(c, "hessian_fallback").empty());
-  EXPECT_EQ(events_of(c, "init_auto").size(), 1u);
-  EXPECT_EQ(events_of(c, "init_retry").size(), 1u);
-  EXPECT_EQ(c.at("events").size(), 2u);
 }
 
 TEST(InfGlobalPaper, InitialisationDoesNotChangeTheOptimum) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 
 #include "bench/run/rollout.hpp"
@@ -138,13 +139,18 @@ inline MatrixXd nearest_node_positions(const RunRecord& r, const Transcription& 
   return q;
 }
 
-// Node positions near a feasible guess: hs-pinv's rollout at the nearest rollout node.
-inline MatrixXd hs_pinv_positions(const Problem& p, const Transcription& tr) {
-  MadeMethod m = method_registry().make("hs-pinv", {});
+// A local method's rollout (default options) with its series.
+inline RunRecord rollout_with_series(const Problem& p, const std::string& method) {
+  MadeMethod m = method_registry().make(method, {});
   m.method->reset(p);
   RolloutOptions o;
   o.record_series = true;
-  const RunRecord r = rollout(p, *m.method, o);
+  return rollout(p, *m.method, o);
+}
+
+// Node positions near a feasible guess: hs-pinv's rollout at the nearest rollout node.
+inline MatrixXd hs_pinv_positions(const Problem& p, const Transcription& tr) {
+  const RunRecord r = rollout_with_series(p, "hs-pinv");
   EXPECT_EQ(r.status, Status::ok) << r.message;
   return nearest_node_positions(r, tr);
 }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -69,6 +70,15 @@ struct IpoptOutcome {
   bool interrupted = false;           // ended because settings.stop read true
   bool acceptable = false;            // ok at Ipopt's acceptable level (Solved_To_Acceptable_Level), not at tol
 };
+
+// Of two solves of one programme, whether `other` should replace the answer in hand: it is ok, and
+// the one in hand is not, or is higher by more than `same` relative (closer objectives are one
+// answer, and the one in hand is kept).
+inline bool improves_on(const IpoptOutcome& other, const IpoptOutcome& in_hand, double same) {
+  if (other.status != Status::ok) return false;
+  if (in_hand.status != Status::ok) return true;
+  return other.objective < in_hand.objective - same * std::abs(in_hand.objective);
+}
 
 // One Ipopt application, configured once and reused for many solves (per-step use needs that).
 class IpoptSolver {

@@ -1,7 +1,10 @@
 #include "solvers/kernels/whole_path_init.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include "problems/model/inverse_kinematics.hpp"
 #include "solvers/kernels/transcription_model.hpp"
@@ -40,6 +43,46 @@ MatrixXd sample_rollout(const Problem& p, const Trajectory& tr, const std::vecto
     const auto ca = static_cast<Eigen::Index>(a), cb = static_cast<Eigen::Index>(b);
     VectorXd qk = (2 * s3 - 3 * s2 + 1) * tr.q.col(ca) + (s3 - 2 * s2 + s) * H * tr.qd.col(ca) +
                   (-2 * s3 + 3 * s2) * tr.q.col(cb) + (s3 - s2) * H * tr.qd.col(cb);
+    project_node(p, pose.get(), t[k], qk, ws);
+    q.col(static_cast<Eigen::Index>(k)) = qk;
+  }
+  q.col(0) = p.q0;
+  return q;
+}
+
+MatrixXd refine_nodes(const Problem& p, const std::vector<double>& t_from, const MatrixXd& q_from,
+                      const std::vector<double>& t) {
+  const int n = p.robot.dof();
+  const auto nodes = static_cast<std::ptrdiff_t>(t_from.size());
+  if (nodes < 2 || q_from.cols() != nodes || q_from.rows() != n)
+    throw std::invalid_argument("refine_nodes: q_from must be n x t_from.size(), with at least 2 nodes");
+  // The pieces: node indices where a path breakpoint (or an end) lies.
+  const double T = t_from.back(), merge = 1e-9 * T;
+  std::vector<std::ptrdiff_t> cut{0};
+  const std::vector<double> breaks = p.path->breaks();
+  for (std::ptrdiff_t k = 1; k + 1 < nodes; ++k)
+    if (std::any_of(breaks.begin(), breaks.end(), [&](double b) { return std::abs(b - t_from[k]) <= merge; }))
+      cut.push_back(k);
+  cut.push_back(nodes - 1);
+  RobotWorkspace ws(p.robot);
+  const std::unique_ptr<TranscriptionModel> pose = pose_model(p);
+  MatrixXd q(n, static_cast<Eigen::Index>(t.size()));
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    // The piece holding t[k], and the interval [b - 1, b] of it.
+    const auto b = std::clamp<std::ptrdiff_t>(std::upper_bound(t_from.begin(), t_from.end(), t[k]) - t_from.begin(),
+                                              1, nodes - 1);
+    const auto piece = std::upper_bound(cut.begin(), cut.end(), b - 1) - 1;
+    const std::ptrdiff_t lo = *piece, hi = *(piece + 1);
+    // Four nodes about the interval, inside the piece (fewer if the piece is shorter).
+    const std::ptrdiff_t width = std::min<std::ptrdiff_t>(4, hi - lo + 1);
+    const std::ptrdiff_t first = std::clamp<std::ptrdiff_t>(b - 2, lo, hi - width + 1);
+    VectorXd qk = VectorXd::Zero(n);
+    for (std::ptrdiff_t i = first; i < first + width; ++i) {
+      double w = 1.0;
+      for (std::ptrdiff_t j = first; j < first + width; ++j)
+        if (j != i) w *= (t[k] - t_from[j]) / (t_from[i] - t_from[j]);
+      qk += w * q_from.col(static_cast<Eigen::Index>(i));
+    }
     project_node(p, pose.get(), t[k], qk, ws);
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }

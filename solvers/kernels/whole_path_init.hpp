@@ -16,6 +16,14 @@ namespace rrb {
 // transcription's residual, TranscriptionModel::project).
 MatrixXd sample_rollout(const Problem& p, const Trajectory& tr, const std::vector<double>& t);
 
+// A whole-path answer's node positions (q_from at the times t_from, a grid whose path breakpoints
+// are nodes) at other times t of the same path: on each piece between breakpoints the cubic through
+// the four nearest nodes of that piece (Lagrange, O(h^4), from positions alone: no velocity, so no
+// kink of the interpolant where the scheme has none), then projected onto the path as above. The
+// mesh check measures the answer's own motion on the finer grid with it.
+MatrixXd refine_nodes(const Problem& p, const std::vector<double>& t_from, const MatrixXd& q_from,
+                      const std::vector<double>& t);
+
 // q0 carried along the path: each node's positions projected from the previous node's (kept where
 // a projection fails).
 MatrixXd carry_start(const Problem& p, const std::vector<double>& t);

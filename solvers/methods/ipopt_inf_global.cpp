@@ -10,10 +10,11 @@
 // The Hessian is Ipopt's L-BFGS or exact (second-order dual numbers), option hessian; by default
 // (auto) L-BFGS, and where it has not converged to tol within lbfgs_iterations (not converged, or
 // only to Ipopt's acceptable level), the exact Hessian from L-BFGS's last iterate, and from the
-// original start too if that does poorly (an acceptable L-BFGS answer stands if the exact
-// Hessian's is not ok or not lower), on a planar chain or a spatial arm (position task, m = 3, or
-// pose task, m = 6: the tip point's 3 rows and 3 orientation rows, transcription_model.hpp). Why, and how the two
-// compare: docs/performance-inf-global.md. The optimum
+// original start too if that does poorly (of two answers the one in hand is kept unless the other
+// is ok and lower by more than 1e-8 relative: so an acceptable L-BFGS answer stands only where the
+// exact Hessian's is not ok or higher), on a planar chain or a spatial arm (position task, m = 3,
+// or pose task, m = 6: the tip point's 3 rows and 3 orientation rows, transcription_model.hpp).
+// Why, and how the two compare: docs/performance-inf-global.md. The optimum
 // bounds the peak |tau'| (or the integral of |tau'|^2) any exactly tracking method can reach on the
 // path, at this discretisation (torques are constrained at the nodes only, with O(h^2) difference
 // errors).
@@ -42,7 +43,12 @@
 // Mesh check (option mesh_check, on by default): after an ok solve at N intervals, a second solve at
 // 2N started from the first's trajectory; the change of the minimised measure (the peak, absolute;
 // the integral of |tau'|^2, relative) is the counter mesh_check, passed when at most 1e-3. The
-// answer is the solve at N either way.
+// answer is the solve at N either way. The check also measures N's answer on the 2N grid
+// (value_N_on_2N), and a failed check names its cause: coarse_grid where that motion already moves
+// the measure the same way, by at least half the change (the coarse grid hides what happens
+// between its nodes: its torques peak higher there, or its integral differs), moved_optimum where
+// it does not (the 2N solve went to another optimum), fine_solve_failed where the 2N solve did
+// not end ok.
 //
 // The run's stop flag and time limit (PathContext) are checked between these stages and at every
 // Ipopt iteration, so an interrupt or the limit ends the solve one iteration later.
@@ -159,25 +165,37 @@ class WholePathIpopt {
     twice.nodes = 2 * res.counters.at("intervals").get<int>();
     // The Hessian that converged at N (auto's L-BFGS would spend its iterations again first).
     if (res.counters.at("hessian") == "exact") twice.hessian = HessianKind::exact;
-    const PathResult fine = WholePathIpopt(twice, objective_, name_).solve_from(p, fine_context, &res.trajectory);
-    // The change of the measure the method minimises: the peak (absolute, it is normalised), or
-    // the integral of |tau'|^2 (relative).
+    const WholePathIpopt fine_solver(twice, objective_, name_);
+    // N's answer measured on the 2N grid: what the finer grid sees of the same motion, before it
+    // optimises.
+    const double on_fine_grid = fine_solver.measure_on_grid(p, res.trajectory);
+    const PathResult fine = fine_solver.solve_from(p, fine_context, &res.trajectory);
     nlohmann::json check = {{"intervals", twice.nodes}, {"status", std::string(to_string(fine.status))}};
     // The 2N solve's own events (its Hessian fallback, if any), so that its path can be read back.
     nlohmann::json fine_events = nlohmann::json::array();
     for (const Event& e : fine.events) fine_events.push_back({{"type", e.type}, {"data", e.data}});
     check["events"] = fine_events;
+    const double coarse_value = measure(p, res.trajectory);
+    check["value"] = coarse_value;
+    if (std::isfinite(on_fine_grid)) check["value_N_on_2N"] = on_fine_grid;
     if (fine.status == Status::ok) {
-      const double coarse_value = measure(p, res.trajectory), fine_value = measure(p, fine.trajectory);
-      const double change = objective_ == PathObjective::peak ? std::abs(fine_value - coarse_value)
-                                                              : std::abs(fine_value - coarse_value) / coarse_value;
-      check["value"] = coarse_value;
+      const double fine_value = measure(p, fine.trajectory);
+      const double change = difference(fine_value, coarse_value, coarse_value);
       check["value_2N"] = fine_value;
       check["change"] = change;
       check["passed"] = change <= kMeshTolerance;
+      if (change > kMeshTolerance && std::isfinite(on_fine_grid)) {
+        // Why: the answer's own motion, measured on the finer grid, already moves the same way by
+        // at least half the change (the coarse grid hides what happens between its nodes), or the
+        // change is not its motion's (the 2N solve went to another optimum).
+        const double seen = on_fine_grid - coarse_value, moved = fine_value - coarse_value;
+        const bool explained = seen * moved > 0.0 && std::abs(seen) >= 0.5 * std::abs(moved);
+        check["cause"] = explained ? "coarse_grid" : "moved_optimum";
+      }
     } else {
       check["message"] = fine.message;
       check["passed"] = false;
+      check["cause"] = "fine_solve_failed";
     }
     res.counters["mesh_check"] = check;
     res.events.push_back({0.0, "mesh_check", check});
@@ -187,6 +205,28 @@ class WholePathIpopt {
  private:
   // The largest change of the minimised measure from N to 2N intervals that passes the mesh check.
   static constexpr double kMeshTolerance = 1e-3;
+  // Two ok objectives closer than this (relative) are one answer: the one in hand is kept
+  // (improves_on, ipopt_adapter.hpp).
+  static constexpr double kSameObjective = 1e-8;
+
+  // The change from `from` to `to` of the minimised measure: absolute for the peak (it is
+  // normalised), relative to `scale` for the integral of |tau'|^2.
+  double difference(double to, double from, double scale) const {
+    return objective_ == PathObjective::peak ? std::abs(to - from) : std::abs(to - from) / scale;
+  }
+
+  // The measure of a whole-path answer's motion on this solver's grid: its node positions
+  // interpolated at this grid's nodes and put on the path (refine_nodes), velocities,
+  // accelerations and torques from the transcription's scheme. NaN where the grid cannot be built
+  // or the interpolation fails.
+  double measure_on_grid(const Problem& p, const Trajectory& t) const {
+    try {
+      const Transcription grid(p, options_.nodes, objective_);
+      return measure(p, grid.trajectory(grid.pack(refine_nodes(p, t.t, t.q, grid.times()))));
+    } catch (const std::exception&) {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+  }
 
   // What the method minimises, on a trajectory: max |tau'| over its points, or the integral of
   // |tau'|^2 over time by the trapezoidal rule (the runner's measures).
@@ -328,6 +368,11 @@ class WholePathIpopt {
       IpoptSolver solver(st);
       return solver.solve(q);
     };
+    // Whether the solve may go on after an outcome: not at the time limit, after an interrupt or at
+    // the run's stop.
+    const auto may_go_on = [&](const IpoptOutcome& o) {
+      return o.status != Status::time_limit && !o.interrupted && !stopped() && !out_of_time();
+    };
     std::string hessian_used = options_.hessian == HessianKind::exact ? "exact" : "lbfgs";
     // auto caps L-BFGS at lbfgs_iterations before the exact Hessian takes over.
     const int first_cap = options_.hessian == HessianKind::automatic
@@ -339,9 +384,8 @@ class WholePathIpopt {
     // level only: the exact Hessian from L-BFGS's last iterate, which converges (or polishes an
     // acceptable answer to tol). A backend failure, the time limit or an interrupt end the solve as
     // they are.
-    const bool fallback_wanted = options_.hessian == HessianKind::automatic &&
-                                 (out.status != Status::ok || out.acceptable) && out.status != Status::time_limit &&
-                                 !out.interrupted && !stopped() && !out_of_time();
+    const bool fallback_wanted =
+        options_.hessian == HessianKind::automatic && (out.status != Status::ok || out.acceptable) && may_go_on(out);
     if (fallback_wanted) {
       res.events.push_back({0.0,
                             "hessian_fallback",
@@ -368,12 +412,11 @@ class WholePathIpopt {
       iterations += out.iterations;
       hessian_used = "exact";
       const bool poor = out.status != Status::ok || !(out.objective <= 1.01 * lbfgs_out.objective + 1e-12);
-      if (have_iterate && poor && out.status != Status::time_limit && !out.interrupted && !stopped() &&
-          !out_of_time()) {
+      if (have_iterate && poor && may_go_on(out)) {
         x0 = start_x;
         IpoptOutcome again = solve_with(*tr, options_.max_iter);
         iterations += again.iterations;
-        const bool better = again.status == Status::ok && (out.status != Status::ok || again.objective < out.objective);
+        const bool better = improves_on(again, out, kSameObjective);
         res.events.push_back({0.0,
                               "hessian_fallback_restart",
                               {{"from_iterate_status", std::string(to_string(out.status))},
@@ -385,8 +428,8 @@ class WholePathIpopt {
         if (better) out = std::move(again);
       }
       // An acceptable-level L-BFGS answer stands where the exact Hessian does no better (not ok, or
-      // higher).
-      if (lbfgs_out.status == Status::ok && (out.status != Status::ok || out.objective > lbfgs_out.objective)) {
+      // higher beyond kSameObjective).
+      if (improves_on(lbfgs_out, out, kSameObjective)) {
         res.events.push_back({0.0,
                               "hessian_fallback_discarded",
                               {{"exact_status", std::string(to_string(out.status))},
@@ -403,8 +446,7 @@ class WholePathIpopt {
     // they are): once more from the next candidate in range, as a lower starting peak is no promise
     // of convergence (on iiwa-line L-BFGS stalls from hs-inertia-pinv's start and converges
     // from hs-pinv's).
-    if (options_.init == "auto" && !start_from && ranked.size() >= 2 && out.status != Status::ok &&
-        out.status != Status::time_limit && !out.interrupted && !stopped() && !out_of_time()) {
+    if (options_.init == "auto" && !start_from && ranked.size() >= 2 && out.status != Status::ok && may_go_on(out)) {
       const std::string next = ranked[1].second;
       res.events.push_back({0.0,
                             "init_retry",
