@@ -8,6 +8,46 @@
 
 namespace rrb::report {
 
+namespace {
+
+// A number of a mesh check record, or NaN where it has none.
+double number_of(const nlohmann::json& check, const char* field) {
+  const auto it = check.find(field);
+  return it != check.end() && it->is_number() ? it->get<double>() : kNaN;
+}
+
+}  // namespace
+
+std::string mesh_check_text(const nlohmann::json& check, bool peak) {
+  const bool passed = check.value("passed", false);
+  std::string text = passed ? "mesh check passed" : "mesh check FAILED";
+  const double change = number_of(check, "change");
+  const std::string at = option_text(check.value("intervals", nlohmann::json()));
+  if (std::isfinite(change)) {
+    text += ": change " + format_cell(change, 2) + " at " + at + " intervals";
+  } else if (check.contains("status")) {
+    text += ": the solve at " + at + " intervals ended " + cell_text(option_text(check.at("status")));
+    return text;
+  }
+  if (passed) return text;
+  // Why (the method's cause, from N's answer measured on the 2N grid): the measure of the motion, or
+  // the optimum, moved.
+  const std::string cause = check.value("cause", std::string());
+  const std::string what = peak ? "a peak" : "an integral";
+  const double value = number_of(check, "value"), resampled = number_of(check, "value_N_on_2N"),
+               fine = number_of(check, "value_2N");
+  if (cause == "coarse_grid" && std::isfinite(resampled))
+    text += "; why: the grid is too coarse: the answer's own motion has " + what + " of " +
+            format_cell(resampled, 4) + " on the finer grid against " + format_cell(value, 4) + " at its nodes" +
+            (peak ? " (its torques peak between the nodes)" : "") + ", and the finer grid's optimum is " +
+            format_cell(fine, 4);
+  else if (cause == "moved_optimum" && std::isfinite(resampled))
+    text += "; why: another optimum: the finer grid's, " + format_cell(fine, 4) + " against " +
+            format_cell(value, 4) + ", is not the answer's own motion, which has " + what + " of " +
+            format_cell(resampled, 4) + " on the finer grid";
+  return text;
+}
+
 void section_gaps(Report& rep, const std::vector<Run>& runs) {
   const bool any = std::any_of(runs.begin(), runs.end(), [](const Run& r) {
     return std::isfinite(r.gap_peak) || std::isfinite(r.gap_sum_squares);
@@ -50,16 +90,8 @@ void section_gaps(Report& rep, const std::vector<Run>& runs) {
     std::string text = cell_text(label);
     if (const Run* r = run_of(label, key)) {
       const auto it = r->record->counters.find("mesh_check");
-      if (it != r->record->counters.end() && it->is_object() && it->contains("passed")) {
-        const auto& c = *it;
-        text += c.at("passed") == true ? " (mesh check passed" : " (mesh check FAILED";
-        if (c.contains("change") && c.at("change").is_number())
-          text += ": change " + format_cell(c.at("change").get<double>(), 2) + " at " +
-                  option_text(c.value("intervals", nlohmann::json())) + " intervals";
-        else if (c.contains("status"))
-          text += ": the solve at 2N ended " + cell_text(option_text(c.at("status")));
-        text += ")";
-      }
+      if (it != r->record->counters.end() && it->is_object() && it->contains("passed"))
+        text += " (" + mesh_check_text(*it, peak) + ")";
     }
     return text;
   };
@@ -73,7 +105,8 @@ void section_gaps(Report& rep, const std::vector<Run>& runs) {
         "and a method far below 1 shows an optimum that stopped at a poorer local solution. A run that did not "
         "finish shows its status; a dash: no run, or no optimum of that kind on the problem. The mesh check of an optimum solves it again "
         "at twice the intervals and passes when the minimised measure changes by at most 1e-3 (relative for the "
-        "integral).\n\n";
+        "integral); a failed check says why: the grid is too coarse (the answer's own motion, sampled on the finer "
+        "grid, already moves the measure that way), or the finer grid found another optimum.\n\n";
   if (!keys.empty()) {
     md << "| method |";
     for (std::size_t i = 0; i < keys.size(); ++i) md << " " << i + 1 << ": " << cell_text(all.names.at(keys[i]), 40) << " |";

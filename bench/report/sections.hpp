@@ -132,6 +132,9 @@ std::string sweep_title(const Sweep& s);
 std::string line_title(const Sweep& s, const SweepLine& l);
 // A run's gaps to the optima, "peak / sq" ("-" for none).
 std::string gap_text(const Run& r);
+// A whole-path optimum's mesh check (its counter mesh_check), in words: passed or failed, the
+// change, and for a failed check why (peak: the check of the peak optimum, else of the integral).
+std::string mesh_check_text(const nlohmann::json& check, bool peak);
 
 // The sections, in the order of index.md.
 void section_overview(Report& rep, const ResultsDocument& doc, const std::string& results_name,
