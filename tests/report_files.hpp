@@ -1,5 +1,6 @@
-// What the report's tests share: reading the written report, its tables and its plots (every plot
-// linked from index.md exists as an SVG and as a PNG that decodes to the SVG's size and is not blank).
+// What the report's tests share: a bare record to build a synthetic document from, and reading the
+// written report, its tables and its plots (every plot linked from index.md exists as an SVG and as
+// a PNG that decodes to the SVG's size and is not blank).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -18,7 +19,21 @@
 #include <string>
 #include <vector>
 
+#include "bench/record/run_record.hpp"
+
 namespace rrb::testing {
+
+// A record of one run on a synthetic problem: identity and status, nothing measured.
+inline RunRecord synthetic_record(const std::string& problem, int dof, const std::string& label, Status status) {
+  RunRecord r;
+  r.problem = problem;
+  r.problem_sha256 = "sha-" + problem;
+  r.dof = dof;
+  r.method = label;
+  r.label = label;
+  r.status = status;
+  return r;
+}
 
 namespace fs = std::filesystem;
 
