@@ -33,10 +33,10 @@ TEST(ReportMeshCheck, EachOutcomeInWords) {
   const std::string c = mesh_check_text(coarse, true);
   EXPECT_TRUE(contains(c, "mesh check FAILED: change " + format_cell(0.048, 2) + " at 300 intervals")) << c;
   EXPECT_TRUE(contains(c, "why: the grid is too coarse")) << c;
-  EXPECT_TRUE(contains(c, "a peak of 0.61 on the finer grid against 0.487 at its nodes")) << c;
-  EXPECT_TRUE(contains(c, "its torques peak between the nodes")) << c;
+  EXPECT_TRUE(contains(c, "that motion has a peak of 0.61 against 0.487 on its own")) << c;
   EXPECT_TRUE(contains(c, "optimum is 0.535")) << c;
   // The integral's check says nothing of peaks.
+  EXPECT_TRUE(contains(mesh_check_text(coarse, false), "an integral of 0.61")) << mesh_check_text(coarse, false);
   EXPECT_FALSE(contains(mesh_check_text(coarse, false), "peak")) << mesh_check_text(coarse, false);
 
   const json moved = {{"passed", false},  {"change", 0.51},      {"intervals", 300},       {"value", 92.0},

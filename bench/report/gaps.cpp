@@ -37,10 +37,9 @@ std::string mesh_check_text(const nlohmann::json& check, bool peak) {
   const double value = number_of(check, "value"), resampled = number_of(check, "value_N_on_2N"),
                fine = number_of(check, "value_2N");
   if (cause == "coarse_grid" && std::isfinite(resampled))
-    text += "; why: the grid is too coarse: the answer's own motion has " + what + " of " +
-            format_cell(resampled, 4) + " on the finer grid against " + format_cell(value, 4) + " at its nodes" +
-            (peak ? " (its torques peak between the nodes)" : "") + ", and the finer grid's optimum is " +
-            format_cell(fine, 4);
+    text += "; why: the grid is too coarse for the answer's motion: differenced on the finer grid, that motion has " +
+            what + " of " + format_cell(resampled, 4) + " against " + format_cell(value, 4) +
+            " on its own, and the finer grid's optimum is " + format_cell(fine, 4);
   else if (cause == "moved_optimum" && std::isfinite(resampled))
     text += "; why: another optimum: the finer grid's, " + format_cell(fine, 4) + " against " +
             format_cell(value, 4) + ", is not the answer's own motion, which has " + what + " of " +
@@ -105,8 +104,9 @@ void section_gaps(Report& rep, const std::vector<Run>& runs) {
         "and a method far below 1 shows an optimum that stopped at a poorer local solution. A run that did not "
         "finish shows its status; a dash: no run, or no optimum of that kind on the problem. The mesh check of an optimum solves it again "
         "at twice the intervals and passes when the minimised measure changes by at most 1e-3 (relative for the "
-        "integral); a failed check says why: the grid is too coarse (the answer's own motion, sampled on the finer "
-        "grid, already moves the measure that way), or the finer grid found another optimum.\n\n";
+        "integral); a failed check says why: the grid is too coarse (the answer's own motion, interpolated and "
+        "differenced on the finer grid, already moves the measure that way), or the finer grid found another "
+        "optimum.\n\n";
   if (!keys.empty()) {
     md << "| method |";
     for (std::size_t i = 0; i < keys.size(); ++i) md << " " << i + 1 << ": " << cell_text(all.names.at(keys[i]), 40) << " |";

@@ -77,12 +77,21 @@ MatrixXd refine_nodes(const Problem& p, const std::vector<double>& t_from, const
     const std::ptrdiff_t width = std::min<std::ptrdiff_t>(4, hi - lo + 1);
     const std::ptrdiff_t first = std::clamp<std::ptrdiff_t>(b - 2, lo, hi - width + 1);
     VectorXd qk = VectorXd::Zero(n);
-    for (std::ptrdiff_t i = first; i < first + width; ++i) {
-      double w = 1.0;
-      for (std::ptrdiff_t j = first; j < first + width; ++j)
-        if (j != i) w *= (t[k] - t_from[j]) / (t_from[i] - t_from[j]);
-      qk += w * q_from.col(static_cast<Eigen::Index>(i));
-    }
+    if (b == 1 && hi >= 2 && p.qd0.size() == n) {
+      // The path's first interval: the cubic through q_0 with slope qd0, q_1 and q_2, whose second
+      // derivative at 0 is the scheme's start acceleration, so the finer grid's start agrees.
+      const double t1 = t_from[1] - t_from[0], t2 = t_from[2] - t_from[0], s = t[k] - t_from[0];
+      const VectorXd r1 = q_from.col(1) - q_from.col(0) - t1 * p.qd0, r2 = q_from.col(2) - q_from.col(0) - t2 * p.qd0;
+      const double det = t1 * t1 * t2 * t2 * (t2 - t1);
+      const VectorXd a = (t2 * t2 * t2 * r1 - t1 * t1 * t1 * r2) / det, c = (t1 * t1 * r2 - t2 * t2 * r1) / det;
+      qk = q_from.col(0) + s * p.qd0 + s * s * a + s * s * s * c;
+    } else
+      for (std::ptrdiff_t i = first; i < first + width; ++i) {
+        double w = 1.0;
+        for (std::ptrdiff_t j = first; j < first + width; ++j)
+          if (j != i) w *= (t[k] - t_from[j]) / (t_from[i] - t_from[j]);
+        qk += w * q_from.col(static_cast<Eigen::Index>(i));
+      }
     project_node(p, pose.get(), t[k], qk, ws);
     q.col(static_cast<Eigen::Index>(k)) = qk;
   }

@@ -19,8 +19,9 @@ MatrixXd sample_rollout(const Problem& p, const Trajectory& tr, const std::vecto
 // A whole-path answer's node positions (q_from at the times t_from, a grid whose path breakpoints
 // are nodes) at other times t of the same path: on each piece between breakpoints the cubic through
 // the four nearest nodes of that piece (Lagrange, O(h^4), from positions alone: no velocity, so no
-// kink of the interpolant where the scheme has none), then projected onto the path as above. The
-// mesh check measures the answer's own motion on the finer grid with it.
+// kink of the interpolant where the scheme has none), on the path's first interval the cubic
+// through q_0 with slope qd0, q_1 and q_2 (the scheme's start), then projected onto the path as
+// above. The mesh check measures the answer's own motion on the finer grid with it.
 MatrixXd refine_nodes(const Problem& p, const std::vector<double>& t_from, const MatrixXd& q_from,
                       const std::vector<double>& t);
 

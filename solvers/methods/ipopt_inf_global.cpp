@@ -44,11 +44,11 @@
 // 2N started from the first's trajectory; the change of the minimised measure (the peak, absolute;
 // the integral of |tau'|^2, relative) is the counter mesh_check, passed when at most 1e-3. The
 // answer is the solve at N either way. The check also measures N's answer on the 2N grid
-// (value_N_on_2N), and a failed check names its cause: coarse_grid where that motion already moves
-// the measure the same way, by at least half the change (the coarse grid hides what happens
-// between its nodes: its torques peak higher there, or its integral differs), moved_optimum where
-// it does not (the 2N solve went to another optimum), fine_solve_failed where the 2N solve did
-// not end ok.
+// (value_N_on_2N: its node positions interpolated at the 2N nodes, refine_nodes, and differenced
+// by the same scheme), and a failed check names its cause: coarse_grid where that motion already
+// moves the measure the same way, by at least half the change (the coarse differences hide how
+// the motion moves between and at its nodes), moved_optimum where it does not (the 2N solve went
+// to another optimum), fine_solve_failed where the 2N solve did not end ok.
 //
 // The run's stop flag and time limit (PathContext) are checked between these stages and at every
 // Ipopt iteration, so an interrupt or the limit ends the solve one iteration later.
@@ -186,8 +186,8 @@ class WholePathIpopt {
       check["passed"] = change <= kMeshTolerance;
       if (change > kMeshTolerance && std::isfinite(on_fine_grid)) {
         // Why: the answer's own motion, measured on the finer grid, already moves the same way by
-        // at least half the change (the coarse grid hides what happens between its nodes), or the
-        // change is not its motion's (the 2N solve went to another optimum).
+        // at least half the change (the coarse differences hide it), or the change is not its
+        // motion's (the 2N solve went to another optimum).
         const double seen = on_fine_grid - coarse_value, moved = fine_value - coarse_value;
         const bool explained = seen * moved > 0.0 && std::abs(seen) >= 0.5 * std::abs(moved);
         check["cause"] = explained ? "coarse_grid" : "moved_optimum";
