@@ -11,6 +11,7 @@ endfunction()
 find_package(mujoco REQUIRED)
 
 rrb_add_test(test_model test_model.cpp)
+rrb_add_test(test_model_motion test_model_motion.cpp)
 rrb_add_test(test_mujoco test_mujoco.cpp)
 target_link_libraries(test_mujoco PRIVATE mujoco::mujoco)
 rrb_add_test(test_paths test_paths.cpp)
