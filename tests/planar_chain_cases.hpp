@@ -1,4 +1,4 @@
-// The planar chains the model's tests share (test_model*.cpp): seeded random chains of 2 to 8 links
+// The planar chains the model's tests share (test_model*.cpp, test_mujoco.cpp): seeded random chains of 2 to 8 links
 // under several gravities, random vectors, and the model's functions returning their results.
 #pragma once
 

@@ -17,8 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "planar_chain_cases.hpp"
+
 namespace {
 
+using namespace rrb::testing;
 using Eigen::MatrixXd;
 using Eigen::Vector2d;
 using Eigen::VectorXd;
@@ -26,26 +29,6 @@ using rrb::ChainWorkspace;
 using rrb::Matrix2Xd;
 using rrb::PlanarChain;
 using RowMajorMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-constexpr double kPi = 3.14159265358979323846;
-
-PlanarChain make_chain(int n, const Vector2d& gravity, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> mass(0.4, 3.0), length(0.3, 1.3), frac(0.15, 0.85), inertia(0.005, 0.25);
-  PlanarChain c;
-  for (int i = 0; i < n; ++i) {
-    rrb::Link L;
-    L.mass = mass(rng);
-    L.length = length(rng);
-    L.com = frac(rng) * L.length;
-    L.inertia = inertia(rng);
-    c.links.push_back(L);
-  }
-  c.gravity = gravity;
-  c.tau_max = VectorXd::Constant(n, 50.0);
-  c.tau_min = -c.tau_max;
-  return c;
-}
 
 // MJCF of the chain. Body i has its origin at joint i (the distal end of link i-1, i.e. at
 // pos="l_{i-1} 0 0" in the parent's frame) and its x axis along link i; the hinge at the body
@@ -107,19 +90,6 @@ struct MjDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
-
-// Largest absolute entry; infinite when any entry is NaN or infinite, so that a comparison
-// against a tolerance fails instead of silently ignoring a NaN.
-double max_abs(const MatrixXd& a) {
-  return a.allFinite() ? a.cwiseAbs().maxCoeff() : std::numeric_limits<double>::infinity();
-}
-
-VectorXd random_vector(std::mt19937& rng, int n, double lo, double hi) {
-  std::uniform_real_distribution<double> d(lo, hi);
-  VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = d(rng);
-  return v;
-}
 
 void compare_with_mujoco(const PlanarChain& c, unsigned seed) {
   const int n = c.dof();
